@@ -1,0 +1,198 @@
+//! The chassis description as written in the asset file (serde), before validation.
+//!
+//! Coordinates: every body frame has x forward, y left, z up when the machine stands straight.
+//! The rear frame's origin is the waist centre W (where the steering, pitch and roll axes of the
+//! waist meet); the front frame's origin coincides with W at zero waist angles. A leg's frame has
+//! its origin on the leg's hinge axis and is parallel to its parent's frame at swing angle zero.
+//! Points of the swing mechanisms are given in the plane of the leg, as `[x, z]`.
+
+use serde::{Deserialize, Serialize};
+
+/// The whole description file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ChassisDescription {
+    pub name: String,
+    /// Total mass of the machine at full load; the body masses must add up to it.
+    pub full_load_mass_kg: f64,
+    pub geometry: Geometry,
+    pub wheel: Wheel,
+    pub rear_frame: FrameBody,
+    pub front_frame: FrameBody,
+    pub waist: Waist,
+    pub rear_leg: RearLeg,
+    pub front_leg: FrontLeg,
+    pub bogie: Bogie,
+    pub hydraulics: Hydraulics,
+    pub nominal_pose: NominalPose,
+    pub tyres: Tyres,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Geometry {
+    /// Track 2a: lateral distance between left and right wheel centres (Table 1).
+    pub track_m: f64,
+    /// b: waist axis to the front frame's articulation point, the front leg hinge (Table 1).
+    pub waist_to_front_pivot_m: f64,
+    /// Height of the front leg hinge above W in the front frame.
+    pub front_pivot_z_m: f64,
+    /// Rear leg hinge `[x, z]` in the rear frame.
+    pub rear_pivot_m: [f64; 2],
+    /// Lateral distance from the centre plane to the plane in which legs and cylinders swing.
+    pub leg_plane_half_width_m: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Wheel {
+    pub radius_m: f64,
+    pub width_m: f64,
+    pub mass_kg: f64,
+    /// Principal moments about the wheel's centre: `[x, y (axle), z]`.
+    pub inertia_kg_m2: [f64; 3],
+    /// Tyre-ground Coulomb friction coefficient.
+    pub friction: f64,
+}
+
+/// A rigid body with mass properties.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MassProps {
+    pub mass_kg: f64,
+    /// Centre of mass in the body's frame.
+    pub cm_m: [f64; 3],
+    /// Principal moments about the centre of mass, along the body frame's axes.
+    pub inertia_kg_m2: [f64; 3],
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FrameBody {
+    pub inertial: MassProps,
+    /// Collision/visual box of the frame: centre and half extents in the frame's coordinates.
+    pub box_center_m: [f64; 3],
+    pub box_half_extents_m: [f64; 3],
+}
+
+/// How one rotation of the waist behaves.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "mode", rename_all = "snake_case", deny_unknown_fields)]
+pub enum WaistAxis {
+    /// Rigid: the angle stays at zero.
+    Locked,
+    /// Passive between limits.
+    Free { min_deg: f64, max_deg: f64 },
+    /// Driven to a target between limits, with a rate and a torque limit.
+    Actuated {
+        min_deg: f64,
+        max_deg: f64,
+        max_rate_deg_s: f64,
+        max_torque_n_m: f64,
+    },
+}
+
+impl WaistAxis {
+    /// The range of angles this axis can take, in degrees.
+    pub fn range_deg(&self) -> (f64, f64) {
+        match *self {
+            WaistAxis::Locked => (0.0, 0.0),
+            WaistAxis::Free { min_deg, max_deg }
+            | WaistAxis::Actuated {
+                min_deg, max_deg, ..
+            } => (min_deg, max_deg),
+        }
+    }
+}
+
+/// The waist: yaw (steering, about the rear frame's z), then pitch (about y), then roll (about
+/// x), in that order from the rear frame to the front frame, all through W.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Waist {
+    pub yaw: WaistAxis,
+    pub pitch: WaistAxis,
+    pub roll: WaistAxis,
+}
+
+/// The hydraulic cylinder of one leg swing: base B on the parent, rod end C on the leg.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CylinderMount {
+    /// B, `[x, z]` in the parent body's frame.
+    pub base_m: [f64; 2],
+    /// C, `[x, z]` in the leg's frame (relative to the hinge, leg at swing angle zero).
+    pub rod_end_m: [f64; 2],
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RearLeg {
+    /// l1, hinge to wheel centre (Table 1).
+    pub length_m: f64,
+    /// θ1, θ2 range (Table 1): angle of the leg below the rear frame's backward axis.
+    pub swing_min_deg: f64,
+    pub swing_max_deg: f64,
+    pub inertial: MassProps,
+    pub cylinder: CylinderMount,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FrontLeg {
+    /// l2, hinge to the bogie hinge (Table 1).
+    pub length_m: f64,
+    /// θ3, θ4 range (Table 1): angle of the leg below the front frame's forward axis.
+    pub swing_min_deg: f64,
+    pub swing_max_deg: f64,
+    pub inertial: MassProps,
+    pub cylinder: CylinderMount,
+}
+
+/// The 人-shaped leg: a bogie hinged at the tip of the front leg, two arms, a wheel on each.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Bogie {
+    /// l3, hinge to each wheel centre (Table 1).
+    pub arm_length_m: f64,
+    /// ϕ, angle between the two arms (Table 1).
+    pub arm_angle_deg: f64,
+    /// θ5, θ6 range (Table 1): angle between the front leg's axis and the bogie's bisector.
+    pub swing_min_deg: f64,
+    pub swing_max_deg: f64,
+    pub inertial: MassProps,
+    /// Base on the front leg, rod end on the bogie.
+    pub cylinder: CylinderMount,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Hydraulics {
+    pub bore_m: f64,
+    pub rod_m: f64,
+    pub supply_pressure_pa: f64,
+    pub pump_flow_l_min: f64,
+    /// Retracted length minus stroke must be at least this (gland, piston, end eyes).
+    pub min_dead_length_m: f64,
+    pub barrel_mass_kg: f64,
+    pub rod_mass_kg: f64,
+}
+
+/// The assembly pose: the swing angles at which the machine is built and parked.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NominalPose {
+    pub rear_swing_deg: f64,
+    pub front_swing_deg: f64,
+    pub bogie_swing_deg: f64,
+}
+
+/// Which tyres form the paper's tilt axis on each side.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Tyres {
+    /// Tyre numbers (1..6) of the tilt axis when the downhill side is the right side.
+    pub tilt_axis_right: [u8; 2],
+    /// The same when the downhill side is the left side.
+    pub tilt_axis_left: [u8; 2],
+}

@@ -1,0 +1,57 @@
+//! Errors from reading and validating a chassis description.
+
+use std::fmt;
+use std::path::PathBuf;
+
+/// One thing wrong with a chassis description: the key path and what is wrong there.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Problem {
+    pub key: String,
+    pub message: String,
+}
+
+impl fmt::Display for Problem {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}: {}", self.key, self.message)
+    }
+}
+
+/// Why a chassis description could not be used. Every variant names the file.
+#[derive(Debug, thiserror::Error)]
+pub enum ChassisError {
+    #[error("{file}: cannot read the chassis description: {source}")]
+    Read {
+        file: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("{file}: {key}: {message}")]
+    Parse {
+        file: String,
+        key: String,
+        message: String,
+    },
+    #[error("{file}: the chassis description is not valid:\n{}", list(.problems))]
+    Invalid {
+        file: String,
+        problems: Vec<Problem>,
+    },
+}
+
+impl ChassisError {
+    /// The problems of an `Invalid` error (empty for the other kinds).
+    pub fn problems(&self) -> &[Problem] {
+        match self {
+            ChassisError::Invalid { problems, .. } => problems,
+            _ => &[],
+        }
+    }
+}
+
+fn list(problems: &[Problem]) -> String {
+    problems
+        .iter()
+        .map(|p| format!("  - {p}"))
+        .collect::<Vec<_>>()
+        .join("\n")
+}

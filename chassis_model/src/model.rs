@@ -1,0 +1,381 @@
+//! The validated, frozen chassis: the description plus what follows from it.
+
+use crate::cylinder::{CylinderRatings, SwingMechanism};
+use crate::description::{ChassisDescription, CylinderMount, MassProps, WaistAxis};
+use crate::error::ChassisError;
+use nalgebra::Vector2;
+use std::path::Path;
+
+/// The shipped chassis description, embedded so the binary works from any directory.
+pub const DEFAULT_CHASSIS_TOML: &str = include_str!("../../assets/chassis/forest_6wl.toml");
+/// The name the embedded description reports errors under.
+pub const DEFAULT_CHASSIS_NAME: &str = "assets/chassis/forest_6wl.toml";
+
+/// Left or right side of the machine (vehicle frame: y left).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Side {
+    Left,
+    Right,
+}
+
+impl Side {
+    pub const BOTH: [Side; 2] = [Side::Left, Side::Right];
+
+    /// +1 for left, −1 for right: the sign of y on this side.
+    pub fn sign(self) -> f64 {
+        match self {
+            Side::Left => 1.0,
+            Side::Right => -1.0,
+        }
+    }
+
+    pub fn opposite(self) -> Side {
+        match self {
+            Side::Left => Side::Right,
+            Side::Right => Side::Left,
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Side::Left => "left",
+            Side::Right => "right",
+        }
+    }
+}
+
+/// Which of the two frames a body or tyre belongs to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FrameId {
+    Front,
+    Rear,
+}
+
+/// The three kinds of leg swing, each with its own cylinder.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LegKind {
+    Rear,
+    Front,
+    Bogie,
+}
+
+/// One of the six cylinders (and leg swings), in model order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct CylinderId {
+    pub kind: LegKind,
+    pub side: Side,
+}
+
+impl CylinderId {
+    /// Model order: rear_left, rear_right, front_left, front_right, bogie_left, bogie_right.
+    pub const ALL: [CylinderId; 6] = [
+        CylinderId::new(LegKind::Rear, Side::Left),
+        CylinderId::new(LegKind::Rear, Side::Right),
+        CylinderId::new(LegKind::Front, Side::Left),
+        CylinderId::new(LegKind::Front, Side::Right),
+        CylinderId::new(LegKind::Bogie, Side::Left),
+        CylinderId::new(LegKind::Bogie, Side::Right),
+    ];
+
+    pub const fn new(kind: LegKind, side: Side) -> Self {
+        Self { kind, side }
+    }
+
+    /// Position in [`CylinderId::ALL`].
+    pub fn index(self) -> usize {
+        let k = match self.kind {
+            LegKind::Rear => 0,
+            LegKind::Front => 2,
+            LegKind::Bogie => 4,
+        };
+        k + usize::from(self.side == Side::Right)
+    }
+
+    pub fn name(self) -> &'static str {
+        [
+            "rear_left",
+            "rear_right",
+            "front_left",
+            "front_right",
+            "bogie_left",
+            "bogie_right",
+        ][self.index()]
+    }
+
+    pub fn frame(self) -> FrameId {
+        match self.kind {
+            LegKind::Rear => FrameId::Rear,
+            LegKind::Front | LegKind::Bogie => FrameId::Front,
+        }
+    }
+}
+
+/// Where a wheel sits on the machine.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum WheelMount {
+    /// At the tip of a rear leg.
+    RearLeg,
+    /// The forward wheel of a bogie.
+    BogieFront,
+    /// The wheel of a bogie nearer the waist.
+    BogieRear,
+}
+
+/// One of the six tyres, numbered 1..6 as in the paper's Fig. 3.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct Tyre {
+    /// 1: left front, 2: right front, 3: left middle, 4: right middle, 5: left rear, 6: right rear.
+    pub number: u8,
+    pub side: Side,
+    pub mount: WheelMount,
+}
+
+impl Tyre {
+    /// Model order is tyre number order.
+    pub const ALL: [Tyre; 6] = [
+        Tyre::new(1, Side::Left, WheelMount::BogieFront),
+        Tyre::new(2, Side::Right, WheelMount::BogieFront),
+        Tyre::new(3, Side::Left, WheelMount::BogieRear),
+        Tyre::new(4, Side::Right, WheelMount::BogieRear),
+        Tyre::new(5, Side::Left, WheelMount::RearLeg),
+        Tyre::new(6, Side::Right, WheelMount::RearLeg),
+    ];
+
+    const fn new(number: u8, side: Side, mount: WheelMount) -> Self {
+        Self {
+            number,
+            side,
+            mount,
+        }
+    }
+
+    pub fn index(self) -> usize {
+        usize::from(self.number - 1)
+    }
+
+    pub fn name(self) -> &'static str {
+        [
+            "w1_left_front",
+            "w2_right_front",
+            "w3_left_middle",
+            "w4_right_middle",
+            "w5_left_rear",
+            "w6_right_rear",
+        ][self.index()]
+    }
+
+    pub fn frame(self) -> FrameId {
+        match self.mount {
+            WheelMount::RearLeg => FrameId::Rear,
+            WheelMount::BogieFront | WheelMount::BogieRear => FrameId::Front,
+        }
+    }
+}
+
+/// A validated chassis description. Built once with [`Chassis::from_toml`] or
+/// [`Chassis::load`]; never changed afterwards.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Chassis {
+    desc: ChassisDescription,
+    source: String,
+    rear_mechanism: SwingMechanism,
+    front_mechanism: SwingMechanism,
+    bogie_mechanism: SwingMechanism,
+    ratings: CylinderRatings,
+}
+
+impl Chassis {
+    /// The shipped chassis.
+    pub fn default_asset() -> Result<Self, ChassisError> {
+        Self::from_toml(DEFAULT_CHASSIS_TOML, DEFAULT_CHASSIS_NAME)
+    }
+
+    /// Read and validate a chassis file.
+    pub fn load(path: &Path) -> Result<Self, ChassisError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ChassisError::Read {
+            file: path.to_path_buf(),
+            source,
+        })?;
+        Self::from_toml(&text, &path.display().to_string())
+    }
+
+    /// Parse and validate a description; `source` names it in errors.
+    pub fn from_toml(text: &str, source: &str) -> Result<Self, ChassisError> {
+        let desc = parse(text, source)?;
+        Self::from_description(desc, source)
+    }
+
+    /// Validate a description already in memory.
+    pub fn from_description(desc: ChassisDescription, source: &str) -> Result<Self, ChassisError> {
+        let problems = crate::validate::problems(&desc);
+        if !problems.is_empty() {
+            return Err(ChassisError::Invalid {
+                file: source.to_string(),
+                problems,
+            });
+        }
+        Ok(Self {
+            rear_mechanism: rear_mechanism(&desc),
+            front_mechanism: front_mechanism(&desc),
+            bogie_mechanism: bogie_mechanism(&desc),
+            ratings: CylinderRatings::from_hydraulics(&desc.hydraulics),
+            desc,
+            source: source.to_string(),
+        })
+    }
+
+    pub fn description(&self) -> &ChassisDescription {
+        &self.desc
+    }
+
+    /// Where the description came from (a path or the embedded asset's name).
+    pub fn source(&self) -> &str {
+        &self.source
+    }
+
+    /// Half the track: lateral distance of every wheel centre from the centre plane.
+    pub fn half_track(&self) -> f64 {
+        0.5 * self.desc.geometry.track_m
+    }
+
+    pub fn wheel_radius(&self) -> f64 {
+        self.desc.wheel.radius_m
+    }
+
+    /// The swing mechanism (cylinder triangle) of one kind of leg; left and right are mirrors.
+    pub fn mechanism(&self, kind: LegKind) -> &SwingMechanism {
+        match kind {
+            LegKind::Rear => &self.rear_mechanism,
+            LegKind::Front => &self.front_mechanism,
+            LegKind::Bogie => &self.bogie_mechanism,
+        }
+    }
+
+    pub fn ratings(&self) -> &CylinderRatings {
+        &self.ratings
+    }
+
+    /// Mass properties of every body, summed.
+    pub fn total_mass(&self) -> f64 {
+        total_mass(&self.desc)
+    }
+
+    /// Tyre numbers of the paper's tilt axis for a given downhill side.
+    pub fn tilt_axis(&self, downhill: Side) -> [Tyre; 2] {
+        let numbers = match downhill {
+            Side::Right => self.desc.tyres.tilt_axis_right,
+            Side::Left => self.desc.tyres.tilt_axis_left,
+        };
+        numbers.map(|n| Tyre::ALL[usize::from(n - 1)])
+    }
+
+    /// The waist axes in order yaw, pitch, roll.
+    pub fn waist_axes(&self) -> [&WaistAxis; 3] {
+        let w = &self.desc.waist;
+        [&w.yaw, &w.pitch, &w.roll]
+    }
+}
+
+fn parse(text: &str, source: &str) -> Result<ChassisDescription, ChassisError> {
+    let de = toml::Deserializer::parse(text).map_err(|e| ChassisError::Parse {
+        file: source.to_string(),
+        key: "(syntax)".to_string(),
+        message: toml_message(e, text),
+    })?;
+    serde_path_to_error::deserialize(de).map_err(|e| {
+        let key = e.path().to_string();
+        ChassisError::Parse {
+            file: source.to_string(),
+            key: if key == "." {
+                "(top level)".to_string()
+            } else {
+                key
+            },
+            message: toml_message(e.into_inner(), text),
+        }
+    })
+}
+
+/// A TOML error's message with its line and column, on one line.
+pub(crate) fn toml_message(mut e: toml::de::Error, text: &str) -> String {
+    let message = e.message().to_string();
+    e.set_input(Some(text));
+    match e.span() {
+        Some(span) => {
+            let line = text[..span.start.min(text.len())].matches('\n').count() + 1;
+            format!("{message} (line {line})")
+        }
+        None => message,
+    }
+}
+
+pub(crate) fn total_mass(d: &ChassisDescription) -> f64 {
+    let per_side = d.rear_leg.inertial.mass_kg
+        + d.front_leg.inertial.mass_kg
+        + d.bogie.inertial.mass_kg
+        + 3.0 * (d.hydraulics.barrel_mass_kg + d.hydraulics.rod_mass_kg);
+    d.rear_frame.inertial.mass_kg
+        + d.front_frame.inertial.mass_kg
+        + 2.0 * per_side
+        + 6.0 * d.wheel.mass_kg
+}
+
+/// All bodies' mass properties, for checks that treat them alike.
+pub(crate) fn inertials(d: &ChassisDescription) -> [(&'static str, &MassProps); 5] {
+    [
+        ("rear_frame.inertial", &d.rear_frame.inertial),
+        ("front_frame.inertial", &d.front_frame.inertial),
+        ("rear_leg.inertial", &d.rear_leg.inertial),
+        ("front_leg.inertial", &d.front_leg.inertial),
+        ("bogie.inertial", &d.bogie.inertial),
+    ]
+}
+
+fn mechanism(
+    pivot: Vector2<f64>,
+    mount: &CylinderMount,
+    direction: f64,
+    min_deg: f64,
+    max_deg: f64,
+) -> SwingMechanism {
+    SwingMechanism {
+        pivot,
+        base: Vector2::from(mount.base_m),
+        rod_end_at_zero: Vector2::from(mount.rod_end_m),
+        direction,
+        swing_min_rad: min_deg.to_radians(),
+        swing_max_rad: max_deg.to_radians(),
+    }
+}
+
+// The rear leg points backwards at swing zero and swings down: from −x towards −z, which in the
+// [x, z] plane turns x towards z. The front leg and the bogie point forwards and swing down,
+// turning z towards x.
+pub(crate) fn rear_mechanism(d: &ChassisDescription) -> SwingMechanism {
+    let l = &d.rear_leg;
+    let p = d.geometry.rear_pivot_m;
+    mechanism(
+        Vector2::from(p),
+        &l.cylinder,
+        1.0,
+        l.swing_min_deg,
+        l.swing_max_deg,
+    )
+}
+
+pub(crate) fn front_mechanism(d: &ChassisDescription) -> SwingMechanism {
+    let l = &d.front_leg;
+    let g = &d.geometry;
+    let pivot = Vector2::new(g.waist_to_front_pivot_m, g.front_pivot_z_m);
+    mechanism(pivot, &l.cylinder, -1.0, l.swing_min_deg, l.swing_max_deg)
+}
+
+/// The bogie's mechanism lives in the front leg's frame: its hinge is the leg's tip.
+pub(crate) fn bogie_mechanism(d: &ChassisDescription) -> SwingMechanism {
+    let b = &d.bogie;
+    let pivot = Vector2::new(d.front_leg.length_m, 0.0);
+    mechanism(pivot, &b.cylinder, -1.0, b.swing_min_deg, b.swing_max_deg)
+}
