@@ -19,7 +19,7 @@ impl fmt::Display for Problem {
 /// Why a chassis description could not be used. Every variant names the file.
 #[derive(Debug, thiserror::Error)]
 pub enum ChassisError {
-    #[error("{file}: cannot read the chassis description: {source}")]
+    #[error("{file}: cannot read the chassis description")]
     Read {
         file: PathBuf,
         #[source]

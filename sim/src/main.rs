@@ -1,1 +1,43 @@
-fn main() {}
+//! `chassis-sim`: the simulator's command line.
+//!
+//! Exit codes: 0 success, 1 an expectation failed, 2 bad input or a failed run.
+
+mod commands;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+#[derive(Debug, Parser)]
+#[command(
+    name = "chassis-sim",
+    version,
+    about = "Six wheel-legged forest chassis simulator"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Wheel centres, tyre contacts, CMs and the paper's index for one pose, as JSON.
+    Kinematics(commands::kinematics::Args),
+    /// The paper's section 3 analysis: static index on a side slope and the quasi-static
+    /// rollover speed over articulation angles.
+    Static(commands::static_analysis::Args),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Kinematics(args) => commands::kinematics::run(&args),
+        Command::Static(args) => commands::static_analysis::run(&args),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(2)
+        }
+    }
+}

@@ -1,0 +1,221 @@
+//! `chassis-sim kinematics`: the product-of-exponentials model at one pose.
+
+use anyhow::{Context, bail};
+use chassis_model::stability::{
+    edge_stability, energy_stability_margin, min_polygon_stability, support_polygon,
+};
+use chassis_model::{Chassis, CylinderId, Kinematics, LegKind, Pose, Side, Tyre};
+use nalgebra::{Point3, Vector3};
+use serde_json::json;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// A tyre within this of the lowest contact counts as touching the ground.
+const CONTACT_TOLERANCE_M: f64 = 1e-3;
+const GRAVITY_M_S2: f64 = 9.81;
+
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Chassis description (TOML); the shipped forest_6wl when left out.
+    chassis: Option<PathBuf>,
+    /// Joint angles, as KEY=DEGREES: articulation_deg, waist_pitch_deg, waist_roll_deg, rear_deg,
+    /// front_deg, bogie_deg (both sides), or one cylinder's leg, e.g. rear_left_deg. Unset angles
+    /// keep the chassis's nominal pose.
+    #[arg(long = "pose", value_name = "KEY=DEGREES")]
+    pose: Vec<String>,
+    /// The downhill side, whose tyres form the paper's tilt axis.
+    #[arg(long, value_enum, default_value = "right")]
+    downhill: SideArg,
+}
+
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+pub enum SideArg {
+    Left,
+    Right,
+}
+
+impl From<SideArg> for Side {
+    fn from(s: SideArg) -> Self {
+        match s {
+            SideArg::Left => Side::Left,
+            SideArg::Right => Side::Right,
+        }
+    }
+}
+
+/// Apply `--pose key=value` settings, checking every angle against the chassis's limits.
+pub fn pose_from_args(chassis: &Chassis, settings: &[String]) -> anyhow::Result<Pose> {
+    let mut pose = Pose::nominal(chassis);
+    for s in settings {
+        let (key, value) = s
+            .split_once('=')
+            .with_context(|| format!("--pose {s}: expected KEY=DEGREES"))?;
+        let deg: f64 = value
+            .trim()
+            .parse()
+            .ok()
+            .filter(|v: &f64| v.is_finite())
+            .with_context(|| format!("--pose {key}: {value:?} is not a number of degrees"))?;
+        set_angle(chassis, &mut pose, key.trim(), deg)?;
+    }
+    Ok(pose)
+}
+
+fn set_angle(chassis: &Chassis, pose: &mut Pose, key: &str, deg: f64) -> anyhow::Result<()> {
+    let waist = chassis.waist_axes();
+    let check_waist = |i: usize, name: &str| -> anyhow::Result<f64> {
+        let (lo, hi) = waist[i].range_deg();
+        if !(lo..=hi).contains(&deg) {
+            bail!("--pose {name}: {deg}° lies outside the waist's limits {lo}..{hi}°");
+        }
+        Ok(deg.to_radians())
+    };
+    match key {
+        "articulation_deg" => pose.articulation_rad = check_waist(0, key)?,
+        "waist_pitch_deg" => pose.waist_pitch_rad = check_waist(1, key)?,
+        "waist_roll_deg" => pose.waist_roll_rad = check_waist(2, key)?,
+        _ => {
+            let kinds = [
+                ("rear_deg", LegKind::Rear),
+                ("front_deg", LegKind::Front),
+                ("bogie_deg", LegKind::Bogie),
+            ];
+            let targets: Vec<CylinderId> = match kinds.iter().find(|(k, _)| *k == key) {
+                Some((_, kind)) => Side::BOTH
+                    .iter()
+                    .map(|s| CylinderId::new(*kind, *s))
+                    .collect(),
+                None => CylinderId::ALL
+                    .into_iter()
+                    .filter(|c| key.strip_suffix("_deg") == Some(c.name()))
+                    .collect(),
+            };
+            if targets.is_empty() {
+                bail!(
+                    "--pose {key}: unknown angle; expected one of articulation_deg, waist_pitch_deg, \
+                     waist_roll_deg, rear_deg, front_deg, bogie_deg, or <leg>_deg for a leg in {}",
+                    CylinderId::ALL.map(|c| c.name()).join(", ")
+                );
+            }
+            for id in targets {
+                let m = chassis.mechanism(id.kind);
+                let (lo, hi) = (m.swing_min_rad.to_degrees(), m.swing_max_rad.to_degrees());
+                if !(lo - 1e-9..=hi + 1e-9).contains(&deg) {
+                    bail!(
+                        "--pose {key}: {deg}° lies outside the {} leg's swing range {lo}..{hi}°",
+                        id.name()
+                    );
+                }
+                pose.set_swing(id, deg.to_radians());
+            }
+        }
+    }
+    Ok(())
+}
+
+fn round(v: f64) -> f64 {
+    (v * 1e6).round() / 1e6
+}
+
+fn pt(p: &Point3<f64>) -> [f64; 3] {
+    [round(p.x), round(p.y), round(p.z)]
+}
+
+pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
+    let chassis = super::load_chassis(args.chassis.as_deref())?;
+    let pose = pose_from_args(&chassis, &args.pose)?;
+    let report = report(&chassis, &pose, args.downhill.into());
+    println!("{}", serde_json::to_string_pretty(&report)?);
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The JSON report: everything in the rear frame's coordinates, ground normal along its z.
+pub fn report(chassis: &Chassis, pose: &Pose, downhill: Side) -> serde_json::Value {
+    let k = Kinematics::new(chassis);
+    let config = k.configuration(pose);
+    let up = Vector3::z();
+    let contacts = config.contacts(chassis.wheel_radius(), &up);
+    let ground_z = contacts.iter().map(|p| p.z).fold(f64::INFINITY, f64::min);
+    let touching: Vec<usize> = (0..6)
+        .filter(|&i| contacts[i].z - ground_z < CONTACT_TOLERANCE_M)
+        .collect();
+    let on_ground: Vec<Point3<f64>> = touching.iter().map(|&i| contacts[i]).collect();
+    let hull: Vec<usize> = support_polygon(&on_ground, &up)
+        .into_iter()
+        .map(|j| touching[j])
+        .collect();
+    let weight = Vector3::new(0.0, 0.0, -GRAVITY_M_S2 * config.whole.mass_kg);
+    let cm = config.whole.cm();
+    let centroid = Point3::from(
+        hull.iter()
+            .map(|&i| contacts[i].coords)
+            .sum::<Vector3<f64>>()
+            / hull.len().max(1) as f64,
+    );
+    let [a, b] = chassis.tilt_axis(downhill);
+    let paper = edge_stability(
+        &contacts[a.index()],
+        &contacts[b.index()],
+        &centroid,
+        &cm,
+        &weight,
+    );
+    let esm = energy_stability_margin(
+        &contacts[a.index()],
+        &contacts[b.index()],
+        &centroid,
+        &cm,
+        &weight,
+    );
+    let min = min_polygon_stability(&contacts, &hull, &cm, &weight);
+    let tyre_no = |i: usize| Tyre::ALL[i].number;
+    let mass = |m: &chassis_model::MassPoint| json!({ "mass_kg": round(m.mass_kg), "cm_m": pt(&m.cm()), "height_above_ground_m": round(m.cm_m[2] - ground_z) });
+    json!({
+        "chassis": chassis.source(),
+        "coordinates": "rear frame: origin at the waist centre W, x forward, y left, z up; the ground is the plane z = ground_z_m under the lowest tyre, normal +z",
+        "ground_z_m": round(ground_z),
+        "pose": {
+            "articulation_deg": round(pose.articulation_rad.to_degrees()),
+            "waist_pitch_deg": round(pose.waist_pitch_rad.to_degrees()),
+            "waist_roll_deg": round(pose.waist_roll_rad.to_degrees()),
+            "swing_deg": CylinderId::ALL.iter().map(|c| (c.name().to_string(), json!(round(pose.swing(*c).to_degrees())))).collect::<serde_json::Map<_, _>>(),
+        },
+        "tyres": Tyre::ALL.iter().map(|t| json!({
+            "number": t.number,
+            "name": t.name(),
+            "side": t.side.name(),
+            "wheel_centre_m": pt(&config.wheel_centres[t.index()]),
+            "contact_m": pt(&contacts[t.index()]),
+            "clearance_m": round(contacts[t.index()].z - ground_z),
+            "on_ground": touching.contains(&t.index()),
+        })).collect::<Vec<_>>(),
+        "cm": { "whole": mass(&config.whole), "front": mass(&config.front), "rear": mass(&config.rear) },
+        "cylinders": CylinderId::ALL.iter().map(|c| {
+            let m = chassis.mechanism(c.kind);
+            let (lo, hi) = m.stroke_limits();
+            json!({
+                "name": c.name(),
+                "length_m": round(config.cylinder_length_m[c.index()]),
+                "stroke_limits_m": [round(lo), round(hi)],
+                "lever_arm_m": round(m.lever_arm(pose.swing(*c))),
+            })
+        }).collect::<Vec<_>>(),
+        "support_polygon_tyres": hull.iter().map(|&i| tyre_no(i)).collect::<Vec<_>>(),
+        "index_at_rest": {
+            "paper_axis": {
+                "tyres": [a.number, b.number],
+                "index": round(paper.index),
+                "d_m": round(paper.d_m),
+                "h_m": round(paper.h_m),
+                "tip_angle_deg": round(paper.angle_rad.to_degrees()),
+                "energy_margin_m": round(esm),
+            },
+            "polygon_min": min.map(|(i, j, e)| json!({
+                "tyres": [tyre_no(i), tyre_no(j)],
+                "index": round(e.index),
+                "d_m": round(e.d_m),
+                "h_m": round(e.h_m),
+            })),
+        },
+    })
+}

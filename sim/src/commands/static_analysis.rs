@@ -1,0 +1,139 @@
+//! `chassis-sim static`: the paper's section 3 analysis for a chassis.
+
+use anyhow::bail;
+use chassis_model::steering::{SideSlope, StaticRow, TurnDirection, static_analysis};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// The paper's own quasi-static bound for its chassis (section 3).
+const PAPER_BOUND_M_S: f64 = 8.3;
+
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Chassis description (TOML); the shipped forest_6wl when left out.
+    chassis: Option<PathBuf>,
+    /// Side-slope angle.
+    #[arg(long, default_value_t = 30.0)]
+    slope_deg: f64,
+    /// Largest articulation angle of the table; rows run from 0 in 5° steps up to it.
+    #[arg(long, default_value_t = 30.0)]
+    articulation_deg: f64,
+    /// The side the slope rises to.
+    #[arg(long, value_enum, default_value = "left")]
+    uphill: super::kinematics::SideArg,
+    /// Turn towards the uphill side (the paper's dangerous case) or downhill.
+    #[arg(long, value_enum, default_value = "uphill")]
+    turn: TurnArg,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+pub enum TurnArg {
+    Uphill,
+    Downhill,
+}
+
+fn angles(max_deg: f64) -> Vec<f64> {
+    let mut v: Vec<f64> = (0..)
+        .map(|k| 5.0 * k as f64)
+        .take_while(|a| *a < max_deg - 1e-9)
+        .collect();
+    v.push(max_deg);
+    v
+}
+
+fn speed(v: Option<f64>) -> String {
+    v.map_or_else(|| "-".to_string(), |v| format!("{v:.2}"))
+}
+
+pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
+    let chassis = super::load_chassis(args.chassis.as_deref())?;
+    if !(0.0..=45.0).contains(&args.slope_deg) {
+        bail!("--slope-deg: {} must lie within 0..45°", args.slope_deg);
+    }
+    let (lo, hi) = chassis.waist_axes()[0].range_deg();
+    if !(0.0..=hi.min(-lo)).contains(&args.articulation_deg) {
+        bail!(
+            "--articulation-deg: {} must lie within 0..{}° (the waist's steering limit)",
+            args.articulation_deg,
+            hi.min(-lo)
+        );
+    }
+    let slope = SideSlope {
+        slope_rad: args.slope_deg.to_radians(),
+        uphill: args.uphill.into(),
+        gravity_m_s2: 9.81,
+    };
+    let turn = match args.turn {
+        TurnArg::Uphill => TurnDirection::Uphill,
+        TurnArg::Downhill => TurnDirection::Downhill,
+    };
+    let rows = static_analysis(&chassis, &slope, turn, &angles(args.articulation_deg));
+    if args.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&serde_json::json!({
+                "chassis": chassis.source(),
+                "slope_deg": args.slope_deg,
+                "uphill": slope.uphill.name(),
+                "rows": rows,
+                "paper_bound_m_s": PAPER_BOUND_M_S,
+            }))?
+        );
+    } else {
+        print_table(&chassis, args, &rows);
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn print_table(chassis: &chassis_model::Chassis, args: &Args, rows: &[StaticRow]) {
+    let axis = chassis.tilt_axis(chassis_model::Side::from(args.uphill).opposite());
+    println!(
+        "{}: {}° side slope, uphill on the {}, turning {}; paper's tilt axis {}-{}",
+        chassis.source(),
+        args.slope_deg,
+        chassis_model::Side::from(args.uphill).name(),
+        if matches!(args.turn, TurnArg::Uphill) {
+            "uphill"
+        } else {
+            "downhill"
+        },
+        axis[0].number,
+        axis[1].number
+    );
+    println!(
+        "{:>6} {:>8} {:>8} {:>6} {:>9} {:>9} {:>5} {:>9} {:>9} {:>9}",
+        "art°", "R_front", "r_cm", "h", "i_axis", "i_min", "edge", "v_level", "v_axis", "v_min"
+    );
+    println!(
+        "{:>6} {:>8} {:>8} {:>6} {:>9} {:>9} {:>5} {:>9} {:>9} {:>9}",
+        "", "m", "m", "m", "static", "static", "", "m/s", "m/s", "m/s"
+    );
+    for r in rows {
+        println!(
+            "{:>6.1} {:>8} {:>8} {:>6.3} {:>9.3} {:>9.3} {:>5} {:>9} {:>9} {:>9}",
+            r.articulation_deg,
+            r.front_radius_m.map_or("inf".into(), |v| format!("{v:.3}")),
+            r.cm_radius_m.map_or("inf".into(), |v| format!("{v:.3}")),
+            r.cm_height_m,
+            r.index_paper_axis,
+            r.index_polygon_min,
+            format!("{}-{}", r.polygon_min_edge[0], r.polygon_min_edge[1]),
+            speed(r.v_level_paper_m_s),
+            speed(r.v_slope_paper_axis_m_s),
+            speed(r.v_slope_polygon_m_s),
+        );
+    }
+    println!();
+    println!(
+        "i_axis, i_min: static index i = d/h about the paper's axis and the least over the support polygon."
+    );
+    println!(
+        "v_level: the paper's bound v = sqrt(g*r*d/h) on level ground (r = r_cm; the paper gives {PAPER_BOUND_M_S} m/s for its chassis)."
+    );
+    println!(
+        "v_axis, v_min: steady-turn speed on this slope at which i_axis, i_min reach zero (0 = unstable at rest)."
+    );
+}
