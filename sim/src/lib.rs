@@ -1,1 +1,18 @@
-//! placeholder
+//! The simulator of the six wheel-legged forest chassis: it builds the physics world from a
+//! chassis description and a scenario, steps it (sense → control → actuate → physics → metrics →
+//! record) and writes the results.
+//!
+//! The pure parts need no physics world:
+//! - [`scenario`]: the strict TOML scenario format (layered defaults, file and `--set`
+//!   overrides), its validation and the manoeuvre profiles the step loop follows;
+//! - [`hydraulics`]: the cylinder model of the actuator stage (servo, valve lag, flow, force and
+//!   stroke limits).
+//!
+//! ```
+//! let scenario = sim::scenario::Scenario::default_embedded();
+//! assert_eq!(scenario.terrain.slope_deg(), 30.0);
+//! let speed_at_start = scenario.target_speed_m_s(0.0);
+//! assert_eq!(speed_at_start, 0.0);
+//! ```
+
+pub mod hydraulics;
