@@ -16,3 +16,4 @@
 //! ```
 
 pub mod hydraulics;
+pub mod scenario;

@@ -1,0 +1,207 @@
+//! The scenario's sections other than the manoeuvre: terrain, controller, timing, output and
+//! rollover detection. Defaults live in the `Default` impls and `default_*` functions here.
+
+use std::path::PathBuf;
+
+use serde::{Deserialize, Serialize};
+
+/// Which side of the machine the slope rises on when it drives along the contour (+x).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum UphillSide {
+    /// Uphill toward +y (the machine's left).
+    #[default]
+    Left,
+    /// Uphill toward −y (the machine's right).
+    Right,
+}
+
+impl UphillSide {
+    /// +1 for left (+y), −1 for right.
+    pub fn sign(self) -> f64 {
+        match self {
+            Self::Left => 1.0,
+            Self::Right => -1.0,
+        }
+    }
+}
+
+/// The ground. The contour runs along world x, world z is up; the slope rises toward
+/// `uphill_side` of a machine facing +x.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case")]
+pub enum Terrain {
+    /// An infinite inclined plane.
+    Plane(PlaneTerrain),
+    /// Heights over an inclined plane, from a file or a seeded generator.
+    Heightfield(HeightfieldTerrain),
+}
+
+impl Default for Terrain {
+    fn default() -> Self {
+        Self::Plane(PlaneTerrain::default())
+    }
+}
+
+impl Terrain {
+    pub fn slope_deg(&self) -> f64 {
+        match self {
+            Self::Plane(p) => p.slope_deg,
+            Self::Heightfield(h) => h.slope_deg,
+        }
+    }
+
+    pub fn friction(&self) -> f64 {
+        match self {
+            Self::Plane(p) => p.friction,
+            Self::Heightfield(h) => h.friction,
+        }
+    }
+
+    pub fn uphill_side(&self) -> UphillSide {
+        match self {
+            Self::Plane(p) => p.uphill_side,
+            Self::Heightfield(h) => h.uphill_side,
+        }
+    }
+}
+
+pub(crate) fn default_slope_deg() -> f64 {
+    30.0
+}
+
+pub(crate) fn default_friction() -> f64 {
+    0.8
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlaneTerrain {
+    /// Slope angle, degrees, 0..=45.
+    #[serde(default = "default_slope_deg")]
+    pub slope_deg: f64,
+    /// Tyre-ground friction coefficient.
+    #[serde(default = "default_friction")]
+    pub friction: f64,
+    #[serde(default)]
+    pub uphill_side: UphillSide,
+}
+
+impl Default for PlaneTerrain {
+    fn default() -> Self {
+        Self {
+            slope_deg: default_slope_deg(),
+            friction: default_friction(),
+            uphill_side: UphillSide::Left,
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HeightfieldTerrain {
+    #[serde(default = "default_slope_deg")]
+    pub slope_deg: f64,
+    #[serde(default = "default_friction")]
+    pub friction: f64,
+    #[serde(default)]
+    pub uphill_side: UphillSide,
+    /// Where the heights (metres, relative to the inclined plane) come from.
+    pub source: HeightfieldSource,
+    /// Extent along x (the contour) and y, metres, centred on the start.
+    pub size_m: [f64; 2],
+    /// Number of height samples along x and y (at least 2 each).
+    pub cells: [u32; 2],
+}
+
+/// `source = { file = "path" }` or `source = { generator = { ... } }`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum HeightfieldSource {
+    /// A height file, resolved relative to the scenario file (absolute after loading).
+    File(PathBuf),
+    Generator(RoughnessGenerator),
+}
+
+/// Gaussian random roughness with the given RMS height and correlation length.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RoughnessGenerator {
+    /// Defaults to the scenario's `seed` (filled in when loading, so it is printed).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seed: Option<u64>,
+    pub rms_height_m: f64,
+    pub correlation_length_m: f64,
+}
+
+/// The controller that drives the cylinders.
+///
+/// Placeholder until `controllers::ControllerConfig` (with its `pid` and `fuzzy` variants) lands:
+/// the scenario only needs the type to be `Deserialize + Serialize + Default + Clone + PartialEq +
+/// Debug` with a `type` tag, so swapping is replacing this enum by a `pub use`.
+#[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum ControllerConfig {
+    /// Open loop: the cylinders hold their initial lengths.
+    #[default]
+    None,
+}
+
+/// The physics and control clocks.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Timing {
+    /// Physics step, s. Default 1/400 s: at most the 1/240 s the engine notes recommend for this
+    /// vehicle, and unlike 1/240 it divides the 10 ms control and log periods (4 steps each).
+    pub dt_s: f64,
+    /// The engine's solver iterations per step, which are substeps in rapier (TGS-soft).
+    pub solver_iterations: u32,
+    /// Controller period, s; a whole number of physics steps.
+    pub control_period_s: f64,
+}
+
+impl Default for Timing {
+    fn default() -> Self {
+        Self {
+            dt_s: 0.0025,
+            solver_iterations: 4,
+            control_period_s: 0.01,
+        }
+    }
+}
+
+/// What is recorded.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Output {
+    /// Logging period, s; a whole number of physics steps.
+    pub log_period_s: f64,
+}
+
+impl Default for Output {
+    fn default() -> Self {
+        Self { log_period_s: 0.01 }
+    }
+}
+
+/// How lift-off and rollover are detected (the ground truth the stability indices predict).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Rollover {
+    /// Roll relative to the slope beyond which the machine counts as rolled over, degrees.
+    pub roll_limit_deg: f64,
+    /// A wheel whose normal force is below this is unloaded, N.
+    pub liftoff_threshold_n: f64,
+    /// A wheel must stay unloaded this long to count as lifted off, s.
+    pub liftoff_debounce_s: f64,
+}
+
+impl Default for Rollover {
+    fn default() -> Self {
+        Self {
+            roll_limit_deg: 45.0,
+            liftoff_threshold_n: 50.0,
+            liftoff_debounce_s: 0.05,
+        }
+    }
+}

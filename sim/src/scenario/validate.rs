@@ -1,0 +1,252 @@
+//! Cross-field and range checks, run once after loading. Every problem is collected, each with
+//! its key path.
+
+use super::Scenario;
+use super::error::Problem;
+use super::manoeuvre::Manoeuvre;
+use super::sections::{HeightfieldSource, Terrain};
+
+/// Limits that come from the chassis rather than the scenario. [`Scenario::load`] checks against
+/// the defaults; the run checks again with the chassis file's values
+/// ([`Scenario::validate_with`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Limits {
+    /// Largest articulation (steering) magnitude, degrees.
+    pub articulation_limit_deg: f64,
+}
+
+impl Default for Limits {
+    /// This chassis family steers −30°..30°.
+    fn default() -> Self {
+        Self {
+            articulation_limit_deg: 30.0,
+        }
+    }
+}
+
+/// Longest run a scenario may ask for, s.
+pub const MAX_DURATION_S: f64 = 3600.0;
+/// Steepest terrain slope, degrees.
+pub const MAX_SLOPE_DEG: f64 = 45.0;
+/// Steepest tilt-table angle, degrees (beyond the terrain limit: the table must tip the machine).
+pub const MAX_TILT_DEG: f64 = 60.0;
+/// Fastest speed a manoeuvre may ask for, m/s.
+pub const MAX_SPEED_M_S: f64 = 30.0;
+/// Largest heightfield, in samples.
+pub const MAX_HEIGHTFIELD_SAMPLES: u64 = 16 * 1024 * 1024;
+
+/// Collects problems; each check also rejects NaN and infinities.
+struct Checks(Vec<Problem>);
+
+impl Checks {
+    fn fail(&mut self, key: &str, message: String) {
+        self.0.push(Problem::new(key, message));
+    }
+
+    fn finite(&mut self, key: &str, v: f64) -> bool {
+        if v.is_finite() {
+            return true;
+        }
+        self.fail(key, format!("{v} is not a finite number"));
+        false
+    }
+
+    fn positive(&mut self, key: &str, v: f64) {
+        if self.finite(key, v) && v <= 0.0 {
+            self.fail(key, format!("{v} must be greater than 0"));
+        }
+    }
+
+    fn non_negative(&mut self, key: &str, v: f64) {
+        if self.finite(key, v) && v < 0.0 {
+            self.fail(key, format!("{v} must not be negative"));
+        }
+    }
+
+    /// In (0, hi].
+    fn positive_at_most(&mut self, key: &str, v: f64, hi: f64) {
+        if self.finite(key, v) && !(v > 0.0 && v <= hi) {
+            self.fail(key, format!("{v} is outside (0, {hi}]"));
+        }
+    }
+
+    fn range(&mut self, key: &str, v: f64, lo: f64, hi: f64) {
+        if self.finite(key, v) && !(lo..=hi).contains(&v) {
+            self.fail(key, format!("{v} is outside {lo}..={hi}"));
+        }
+    }
+
+    /// `period` must be a whole number (≥ 1) of `dt` steps, within 1e-9 relative.
+    fn multiple_of_dt(&mut self, key: &str, period: f64, dt: f64) {
+        if !(self.finite(key, period) && dt.is_finite() && dt > 0.0) {
+            return;
+        }
+        let steps = (period / dt).round();
+        if steps < 1.0 || (period - steps * dt).abs() > 1e-9 * period.abs() {
+            self.fail(
+                key,
+                format!(
+                    "{period} is not a multiple of dt_s = {dt} ({:.3} steps)",
+                    period / dt
+                ),
+            );
+        }
+    }
+}
+
+pub(crate) fn validate(s: &Scenario, limits: &Limits) -> Result<(), Vec<Problem>> {
+    let mut c = Checks(Vec::new());
+    if s.name.trim().is_empty() {
+        c.fail("name", "must not be empty".into());
+    }
+    if i64::try_from(s.seed).is_err() {
+        c.fail(
+            "seed",
+            format!("{} is larger than TOML can hold ({})", s.seed, i64::MAX),
+        );
+    }
+    if let Some(path) = &s.chassis
+        && !path.is_file()
+    {
+        c.fail("chassis", format!("no such file: {}", path.display()));
+    }
+    terrain(&mut c, &s.terrain);
+    manoeuvre(&mut c, &s.manoeuvre, &s.terrain, limits);
+    // controller: the controllers crate validates its own configuration (hook for the swap).
+    let dt = s.timing.dt_s;
+    c.range("timing.dt_s", dt, 1e-5, 0.01);
+    if !(1..=64).contains(&s.timing.solver_iterations) {
+        let n = s.timing.solver_iterations;
+        c.fail("timing.solver_iterations", format!("{n} is outside 1..=64"));
+    }
+    c.multiple_of_dt("timing.control_period_s", s.timing.control_period_s, dt);
+    c.multiple_of_dt("output.log_period_s", s.output.log_period_s, dt);
+    let r = &s.rollover;
+    c.positive_at_most("rollover.roll_limit_deg", r.roll_limit_deg, 90.0);
+    c.non_negative("rollover.liftoff_threshold_n", r.liftoff_threshold_n);
+    c.non_negative("rollover.liftoff_debounce_s", r.liftoff_debounce_s);
+    if c.0.is_empty() { Ok(()) } else { Err(c.0) }
+}
+
+fn terrain(c: &mut Checks, t: &Terrain) {
+    c.range("terrain.slope_deg", t.slope_deg(), 0.0, MAX_SLOPE_DEG);
+    c.range("terrain.friction", t.friction(), 0.0, 2.0);
+    let Terrain::Heightfield(h) = t else { return };
+    c.positive("terrain.size_m[0]", h.size_m[0]);
+    c.positive("terrain.size_m[1]", h.size_m[1]);
+    for (i, n) in h.cells.iter().enumerate() {
+        if *n < 2 {
+            c.fail(
+                &format!("terrain.cells[{i}]"),
+                format!("{n} must be at least 2"),
+            );
+        }
+    }
+    let samples = u64::from(h.cells[0]) * u64::from(h.cells[1]);
+    if samples > MAX_HEIGHTFIELD_SAMPLES {
+        c.fail(
+            "terrain.cells",
+            format!("{samples} samples exceed the limit of {MAX_HEIGHTFIELD_SAMPLES}"),
+        );
+    }
+    match &h.source {
+        HeightfieldSource::File(path) => {
+            if !path.is_file() {
+                c.fail(
+                    "terrain.source.file",
+                    format!("no such file: {}", path.display()),
+                );
+            }
+        }
+        HeightfieldSource::Generator(g) => {
+            c.non_negative("terrain.source.generator.rms_height_m", g.rms_height_m);
+            c.positive(
+                "terrain.source.generator.correlation_length_m",
+                g.correlation_length_m,
+            );
+        }
+    }
+}
+
+fn articulation(c: &mut Checks, key: &str, deg: f64, limits: &Limits) {
+    let lim = limits.articulation_limit_deg;
+    if c.finite(key, deg) && deg.abs() > lim {
+        c.fail(
+            key,
+            format!("{deg} exceeds the articulation limit of ±{lim}"),
+        );
+    }
+}
+
+fn manoeuvre(c: &mut Checks, m: &Manoeuvre, terrain: &Terrain, limits: &Limits) {
+    match m {
+        Manoeuvre::DriveTurn(d) => {
+            c.positive_at_most("manoeuvre.speed_m_s", d.speed_m_s, MAX_SPEED_M_S);
+            c.positive("manoeuvre.accel_m_s2", d.accel_m_s2);
+            articulation(c, "manoeuvre.articulation_deg", d.articulation_deg, limits);
+            if d.articulation_deg < 0.0 {
+                c.fail(
+                    "manoeuvre.articulation_deg",
+                    "is a magnitude; choose the direction with `turn`".into(),
+                );
+            }
+            c.non_negative("manoeuvre.turn_start_s", d.turn_start_s);
+            c.positive(
+                "manoeuvre.articulation_rate_deg_s",
+                d.articulation_rate_deg_s,
+            );
+            c.positive("manoeuvre.duration_s", d.duration_s);
+            if d.turn_start_s >= d.duration_s {
+                c.fail(
+                    "manoeuvre.turn_start_s",
+                    format!(
+                        "{} must be before duration_s = {}",
+                        d.turn_start_s, d.duration_s
+                    ),
+                );
+            }
+        }
+        Manoeuvre::TiltTable(t) => {
+            c.positive("manoeuvre.rate_deg_s", t.rate_deg_s);
+            c.range("manoeuvre.max_tilt_deg", t.max_tilt_deg, 0.0, MAX_TILT_DEG);
+            if t.max_tilt_deg <= terrain.slope_deg() {
+                c.fail(
+                    "manoeuvre.max_tilt_deg",
+                    format!(
+                        "{} must exceed the starting tilt terrain.slope_deg = {}",
+                        t.max_tilt_deg,
+                        terrain.slope_deg()
+                    ),
+                );
+            }
+            articulation(c, "manoeuvre.articulation_deg", t.articulation_deg, limits);
+            c.non_negative("manoeuvre.settle_s", t.settle_s);
+            if !matches!(terrain, Terrain::Plane(_)) {
+                c.fail(
+                    "terrain.type",
+                    "a tilt_table needs a `plane` terrain".into(),
+                );
+            }
+        }
+        Manoeuvre::SteadyCircle(s) => {
+            articulation(c, "manoeuvre.articulation_deg", s.articulation_deg, limits);
+            if s.articulation_deg == 0.0 {
+                c.fail(
+                    "manoeuvre.articulation_deg",
+                    "0 drives a straight line, not a circle".into(),
+                );
+            }
+            c.positive("manoeuvre.speed_ramp_m_s2", s.speed_ramp_m_s2);
+            c.positive_at_most("manoeuvre.max_speed_m_s", s.max_speed_m_s, MAX_SPEED_M_S);
+            c.non_negative("manoeuvre.settle_s", s.settle_s);
+        }
+        Manoeuvre::Park(p) => c.positive("manoeuvre.duration_s", p.duration_s),
+    }
+    let total = m.duration_s(terrain);
+    if total.is_finite() && total > MAX_DURATION_S {
+        c.fail(
+            "manoeuvre",
+            format!("the run would last {total} s, more than {MAX_DURATION_S} s"),
+        );
+    }
+}
