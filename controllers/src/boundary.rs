@@ -1,0 +1,337 @@
+//! The controller boundary: what a controller observes and what it commands. Plain data with
+//! units in the field names; nothing from the physics engine or the viewer crosses it.
+
+use serde::{Deserialize, Serialize};
+
+/// The chassis has six leg-swing cylinders.
+pub const NUM_CYLINDERS: usize = 6;
+
+/// The six cylinders, in the fixed order used by every per-cylinder array.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum CylinderId {
+    RearLeft,
+    RearRight,
+    /// Front upper legs.
+    FrontLeft,
+    FrontRight,
+    /// The "人"-shaped bogie legs hinged at the tips of the front upper legs.
+    BogieLeft,
+    BogieRight,
+}
+
+impl CylinderId {
+    pub const ALL: [CylinderId; NUM_CYLINDERS] = [
+        CylinderId::RearLeft,
+        CylinderId::RearRight,
+        CylinderId::FrontLeft,
+        CylinderId::FrontRight,
+        CylinderId::BogieLeft,
+        CylinderId::BogieRight,
+    ];
+
+    /// Position in per-cylinder arrays.
+    pub const fn index(self) -> usize {
+        self as usize
+    }
+
+    pub const fn side(self) -> Side {
+        match self {
+            CylinderId::RearLeft | CylinderId::FrontLeft | CylinderId::BogieLeft => Side::Left,
+            _ => Side::Right,
+        }
+    }
+
+    pub const fn group(self) -> CylinderGroup {
+        match self {
+            CylinderId::RearLeft | CylinderId::RearRight => CylinderGroup::Rear,
+            CylinderId::FrontLeft | CylinderId::FrontRight => CylinderGroup::Front,
+            CylinderId::BogieLeft | CylinderId::BogieRight => CylinderGroup::Bogie,
+        }
+    }
+
+    /// `rear_left`, `front_right`, ...: the name used in logs and files.
+    pub const fn name(self) -> &'static str {
+        match self {
+            CylinderId::RearLeft => "rear_left",
+            CylinderId::RearRight => "rear_right",
+            CylinderId::FrontLeft => "front_left",
+            CylinderId::FrontRight => "front_right",
+            CylinderId::BogieLeft => "bogie_left",
+            CylinderId::BogieRight => "bogie_right",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|c| c.name() == name)
+    }
+}
+
+/// Left or right in the vehicle frame (x forward, y left, z up).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Side {
+    #[default]
+    Left,
+    Right,
+}
+
+impl Side {
+    pub const fn opposite(self) -> Side {
+        match self {
+            Side::Left => Side::Right,
+            Side::Right => Side::Left,
+        }
+    }
+}
+
+/// A left/right pair of cylinders that a controller may act on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CylinderGroup {
+    Rear,
+    Front,
+    Bogie,
+}
+
+impl CylinderGroup {
+    pub const ALL: [CylinderGroup; 3] = [
+        CylinderGroup::Rear,
+        CylinderGroup::Front,
+        CylinderGroup::Bogie,
+    ];
+
+    pub const fn cylinder(self, side: Side) -> CylinderId {
+        match (self, side) {
+            (CylinderGroup::Rear, Side::Left) => CylinderId::RearLeft,
+            (CylinderGroup::Rear, Side::Right) => CylinderId::RearRight,
+            (CylinderGroup::Front, Side::Left) => CylinderId::FrontLeft,
+            (CylinderGroup::Front, Side::Right) => CylinderId::FrontRight,
+            (CylinderGroup::Bogie, Side::Left) => CylinderId::BogieLeft,
+            (CylinderGroup::Bogie, Side::Right) => CylinderId::BogieRight,
+        }
+    }
+}
+
+/// Attitude of one frame relative to gravity. Roll is about the frame's forward axis, positive
+/// when the left side is up (right-handed, x forward, y left, z up); pitch is about the lateral
+/// axis, positive nose down.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FrameState {
+    pub roll_rad: f64,
+    pub pitch_rad: f64,
+    pub roll_rate_rad_s: f64,
+    pub pitch_rate_rad_s: f64,
+}
+
+impl FrameState {
+    /// The roll that lowers the downhill side, positive when the frame leans downhill.
+    pub fn downhill_lean_rad(&self, uphill: Side) -> f64 {
+        match uphill {
+            Side::Left => self.roll_rad,
+            Side::Right => -self.roll_rad,
+        }
+    }
+
+    /// Rate of [`Self::downhill_lean_rad`].
+    pub fn downhill_lean_rate_rad_s(&self, uphill: Side) -> f64 {
+        match uphill {
+            Side::Left => self.roll_rate_rad_s,
+            Side::Right => -self.roll_rate_rad_s,
+        }
+    }
+}
+
+/// The wheels in the order of [`Observation::wheel_load_n`]: front to back, left before right.
+pub const WHEEL_NAMES: [&str; 6] = [
+    "bogie_fore_left",
+    "bogie_fore_right",
+    "bogie_aft_left",
+    "bogie_aft_right",
+    "rear_left",
+    "rear_right",
+];
+
+/// What a real machine could measure at one control tick.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Observation {
+    /// Simulation time of this tick.
+    pub time_s: f64,
+    /// Time since the previous tick: the control period. Controllers integrate and
+    /// differentiate with it.
+    pub dt_s: f64,
+    /// Forward speed of the machine.
+    pub speed_m_s: f64,
+    /// Waist steering angle, positive turning left.
+    pub articulation_rad: f64,
+    pub front: FrameState,
+    pub rear: FrameState,
+    /// Anti-rollover index i = tan(gamma): > 0 stable, 0 critical, < 0 tipping.
+    pub index_whole: f64,
+    pub index_front: f64,
+    pub index_rear: f64,
+    /// Per cylinder, in [`CylinderId`] order.
+    pub cylinder_length_m: [f64; NUM_CYLINDERS],
+    pub cylinder_rate_m_s: [f64; NUM_CYLINDERS],
+    /// Stroke limits, so a controller can plan within them.
+    pub cylinder_min_length_m: [f64; NUM_CYLINDERS],
+    pub cylinder_max_length_m: [f64; NUM_CYLINDERS],
+    /// Slope angle of the ground.
+    pub slope_rad: f64,
+    /// The side of the machine facing up the slope.
+    pub uphill_side: Side,
+    /// Normal load per wheel in [`WHEEL_NAMES`] order, if the machine has load sensors.
+    pub wheel_load_n: Option<[f64; 6]>,
+}
+
+impl Observation {
+    pub fn downhill_side(&self) -> Side {
+        self.uphill_side.opposite()
+    }
+}
+
+/// What one cylinder is told to do. The actuator model applies force, speed and stroke limits.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum CylinderCommand {
+    /// Keep the present length.
+    #[default]
+    Hold,
+    /// Move to this length.
+    Length { target_m: f64 },
+    /// Move at this rate; positive extends.
+    Rate { m_s: f64 },
+}
+
+/// A controller's output for one tick; the simulator holds it until the next tick.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Command {
+    /// Per cylinder, in [`CylinderId`] order.
+    pub cylinders: [CylinderCommand; NUM_CYLINDERS],
+    /// An upper bound on the forward speed, if the controller asks for one.
+    pub speed_limit_m_s: Option<f64>,
+}
+
+impl Command {
+    /// Every cylinder holds, no speed limit.
+    pub fn hold() -> Self {
+        Self::default()
+    }
+
+    pub fn cylinder(&self, id: CylinderId) -> CylinderCommand {
+        self.cylinders[id.index()]
+    }
+
+    pub fn set(&mut self, id: CylinderId, command: CylinderCommand) {
+        self.cylinders[id.index()] = command;
+    }
+
+    /// Applies a differential rate `u` (m/s) to the groups: the downhill cylinder of each group
+    /// extends at `u`, the uphill one retracts at `u`. Positive `u` raises the downhill side.
+    pub fn set_differential_rate(&mut self, groups: &[CylinderGroup], uphill: Side, u_m_s: f64) {
+        for &g in groups {
+            self.set(
+                g.cylinder(uphill.opposite()),
+                CylinderCommand::Rate { m_s: u_m_s },
+            );
+            self.set(g.cylinder(uphill), CylinderCommand::Rate { m_s: -u_m_s });
+        }
+    }
+
+    /// Applies a differential length offset `u` (m) about the `neutral_m` lengths: the downhill
+    /// cylinder of each group goes to `neutral + u`, the uphill one to `neutral - u`, each
+    /// clipped to its stroke limits.
+    pub fn set_differential_length(
+        &mut self,
+        groups: &[CylinderGroup],
+        obs: &Observation,
+        neutral_m: &[f64; NUM_CYLINDERS],
+        u_m: f64,
+    ) {
+        let uphill = obs.uphill_side;
+        for &g in groups {
+            for (id, offset) in [
+                (g.cylinder(uphill.opposite()), u_m),
+                (g.cylinder(uphill), -u_m),
+            ] {
+                let i = id.index();
+                let (lo, hi) = (obs.cylinder_min_length_m[i], obs.cylinder_max_length_m[i]);
+                let target = neutral_m[i] + offset;
+                // min/max rather than clamp: stroke limits that arrive swapped must not panic.
+                let target_m = target.min(hi.max(lo)).max(lo.min(hi));
+                self.set(id, CylinderCommand::Length { target_m });
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cylinder_order_names_sides_and_groups() {
+        for (i, c) in CylinderId::ALL.into_iter().enumerate() {
+            assert_eq!(c.index(), i);
+            assert_eq!(CylinderId::from_name(c.name()), Some(c));
+            assert_eq!(c.group().cylinder(c.side()), c);
+        }
+        assert_eq!(CylinderId::BogieRight.side(), Side::Right);
+        assert_eq!(CylinderId::FrontLeft.group(), CylinderGroup::Front);
+    }
+
+    #[test]
+    fn positive_differential_raises_the_downhill_side() {
+        let mut cmd = Command::hold();
+        cmd.set_differential_rate(
+            &[CylinderGroup::Rear, CylinderGroup::Bogie],
+            Side::Left,
+            0.05,
+        );
+        assert_eq!(
+            cmd.cylinder(CylinderId::RearRight),
+            CylinderCommand::Rate { m_s: 0.05 }
+        );
+        assert_eq!(
+            cmd.cylinder(CylinderId::RearLeft),
+            CylinderCommand::Rate { m_s: -0.05 }
+        );
+        assert_eq!(
+            cmd.cylinder(CylinderId::BogieRight),
+            CylinderCommand::Rate { m_s: 0.05 }
+        );
+        assert_eq!(cmd.cylinder(CylinderId::FrontLeft), CylinderCommand::Hold);
+    }
+
+    #[test]
+    fn differential_length_is_clipped_to_the_stroke() {
+        let obs = Observation {
+            uphill_side: Side::Right,
+            cylinder_min_length_m: [0.55; 6],
+            cylinder_max_length_m: [0.65; 6],
+            ..Observation::default()
+        };
+        let mut cmd = Command::hold();
+        cmd.set_differential_length(&[CylinderGroup::Front], &obs, &[0.6; 6], 0.08);
+        // Downhill is the left: it extends, clipped at the 0.65 m stroke end.
+        assert_eq!(
+            cmd.cylinder(CylinderId::FrontLeft),
+            CylinderCommand::Length { target_m: 0.65 }
+        );
+        assert_eq!(
+            cmd.cylinder(CylinderId::FrontRight),
+            CylinderCommand::Length { target_m: 0.55 }
+        );
+    }
+
+    #[test]
+    fn downhill_lean_follows_the_roll_sign_convention() {
+        // Uphill on the left, the right side low: positive roll (left up) is a downhill lean.
+        let f = FrameState {
+            roll_rad: 0.1,
+            roll_rate_rad_s: -0.2,
+            ..FrameState::default()
+        };
+        assert_eq!(f.downhill_lean_rad(Side::Left), 0.1);
+        assert_eq!(f.downhill_lean_rad(Side::Right), -0.1);
+        assert_eq!(f.downhill_lean_rate_rad_s(Side::Right), 0.2);
+    }
+}

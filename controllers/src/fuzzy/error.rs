@@ -1,0 +1,77 @@
+//! Errors from loading, building and evaluating a rule base.
+
+use std::path::PathBuf;
+
+/// Why a rule base could not be loaded, built or evaluated. Loading errors name the file and the
+/// place in it (a TOML key path, or a `.fis` section, key and line).
+#[derive(Debug, thiserror::Error)]
+pub enum FisError {
+    #[error("{}: cannot read the rule base: {source}", file.display())]
+    Read {
+        file: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("{}: unknown rule-base format (expected a .toml or .fis file)", file.display())]
+    UnknownFormat { file: PathBuf },
+    /// A syntax or type error found while parsing; `location` is a key path (TOML) or
+    /// `[Section] Key, line N` (.fis).
+    #[error("{file}: {location}: {message}")]
+    Parse {
+        file: String,
+        location: String,
+        message: String,
+    },
+    /// A structurally valid file that describes an unusable system (bad range, unknown term, ...).
+    #[error("{file}: {key}: {message}")]
+    Invalid {
+        file: String,
+        key: String,
+        message: String,
+    },
+    #[error("the rule base `{fis}` takes {expected} inputs, got {got}")]
+    InputCount {
+        fis: String,
+        expected: usize,
+        got: usize,
+    },
+    #[error("the rule base `{fis}`: input {index} (`{name}`) is not a finite number: {value}")]
+    NonFiniteInput {
+        fis: String,
+        index: usize,
+        name: String,
+        value: f64,
+    },
+}
+
+/// The origin used for systems built in memory rather than read from a file.
+pub(crate) const IN_MEMORY: &str = "<in memory>";
+
+impl FisError {
+    pub(crate) fn invalid(key: impl Into<String>, message: impl Into<String>) -> Self {
+        FisError::Invalid {
+            file: IN_MEMORY.to_string(),
+            key: key.into(),
+            message: message.into(),
+        }
+    }
+
+    /// Names the file for an error raised while building from that file's contents.
+    pub(crate) fn in_file(self, name: &str) -> Self {
+        match self {
+            FisError::Invalid { key, message, .. } => FisError::Invalid {
+                file: name.to_string(),
+                key,
+                message,
+            },
+            FisError::Parse {
+                location, message, ..
+            } => FisError::Parse {
+                file: name.to_string(),
+                location,
+                message,
+            },
+            other => other,
+        }
+    }
+}

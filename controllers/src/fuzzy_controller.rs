@@ -1,0 +1,540 @@
+//! The fuzzy anti-rollover controller: forms the rule base's inputs from the observation,
+//! evaluates it, and turns its outputs into differential cylinder rates (and, optionally, a
+//! speed limit).
+
+use crate::Controller;
+use crate::boundary::{Command, CylinderGroup, Observation};
+use crate::config::{ControllerError, Problem};
+use crate::fuzzy::Fis;
+use crate::signal::Measurement;
+use serde::{Deserialize, Serialize};
+use std::path::PathBuf;
+
+/// A signal that can feed a rule-base input.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FuzzySignal {
+    /// `e`, oriented as for the PID: positive when less stable than wanted.
+    Error,
+    /// `ec = de/dt` (per second), optionally low-pass filtered; 0 on the first tick.
+    ErrorRate,
+    /// The raw measured value (an index, or a downhill lean in rad): Table 2's stability level.
+    Measurement,
+    /// Forward speed in m/s.
+    SpeedMS,
+}
+
+/// One rule-base input: a signal times a scale factor (`ke`, `kec`) onto the input's universe.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FuzzyInput {
+    pub signal: FuzzySignal,
+    #[serde(default = "one")]
+    pub scale: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+/// Where a rule-base output goes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Drive {
+    /// A differential rate `gain_m_s * output` on `groups` (positive raises the downhill side).
+    #[default]
+    Cylinders,
+    /// A speed adjustment `gain_m_s * output`: when negative, the speed limit becomes the
+    /// present speed plus the adjustment (never below 0); otherwise no limit.
+    SpeedLimit,
+}
+
+/// One rule-base output, by name, and what it drives.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FuzzyOutput {
+    pub output: String,
+    #[serde(default)]
+    pub drive: Drive,
+    /// For `drive = "cylinders"`; all three groups when left out.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub groups: Option<Vec<CylinderGroup>>,
+    pub gain_m_s: f64,
+}
+
+impl FuzzyOutput {
+    pub fn groups(&self) -> Vec<CylinderGroup> {
+        self.groups
+            .clone()
+            .unwrap_or_else(|| CylinderGroup::ALL.to_vec())
+    }
+}
+
+/// Configuration of the fuzzy controller (`[controller] type = "fuzzy"`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FuzzyConfig {
+    /// The rule base (`.toml` or `.fis`), relative to the scenario file's folder.
+    pub rule_base: PathBuf,
+    pub measurement: Measurement,
+    pub target: f64,
+    /// One entry per rule-base input, in the rule base's input order.
+    pub inputs: Vec<FuzzyInput>,
+    pub outputs: Vec<FuzzyOutput>,
+    /// Time constant of the low-pass filter on `ec`; 0 for none.
+    pub rate_filter_s: f64,
+}
+
+impl Default for FuzzyConfig {
+    /// Shaped for `assets/fuzzy/anti_rollover_e_ec.toml`: an index error of 0.5 fills the
+    /// [-3, 3] universe (ke = 6), so does an error rate of 5 /s (kec = 0.6); u = 3 asks for
+    /// 0.1 m/s, the cylinders' free extension speed. Starting points, not tuned values.
+    fn default() -> Self {
+        FuzzyConfig {
+            rule_base: PathBuf::new(),
+            measurement: Measurement::IndexWhole,
+            target: 0.5,
+            inputs: vec![
+                FuzzyInput {
+                    signal: FuzzySignal::Error,
+                    scale: 6.0,
+                },
+                FuzzyInput {
+                    signal: FuzzySignal::ErrorRate,
+                    scale: 0.6,
+                },
+            ],
+            outputs: vec![FuzzyOutput {
+                output: "u".to_string(),
+                drive: Drive::Cylinders,
+                groups: None,
+                gain_m_s: 0.1 / 3.0,
+            }],
+            rate_filter_s: 0.02,
+        }
+    }
+}
+
+impl FuzzyConfig {
+    /// The checks that need no rule base; keys are prefixed with `prefix`.
+    pub(crate) fn problems(&self, prefix: &str) -> Vec<Problem> {
+        let mut out = Vec::new();
+        let mut bad = |key: String, message: String| out.push(Problem { key, message });
+        if self.rule_base.as_os_str().is_empty() {
+            bad(
+                format!("{prefix}.rule_base"),
+                "a rule-base file is required".into(),
+            );
+        }
+        if !self.target.is_finite() {
+            bad(
+                format!("{prefix}.target"),
+                format!("must be finite, got {}", self.target),
+            );
+        }
+        if !(self.rate_filter_s.is_finite() && self.rate_filter_s >= 0.0) {
+            bad(
+                format!("{prefix}.rate_filter_s"),
+                format!("must be >= 0, got {}", self.rate_filter_s),
+            );
+        }
+        if self.inputs.is_empty() {
+            bad(
+                format!("{prefix}.inputs"),
+                "at least one input is needed".into(),
+            );
+        }
+        for (i, input) in self.inputs.iter().enumerate() {
+            if !(input.scale.is_finite() && input.scale != 0.0) {
+                bad(
+                    format!("{prefix}.inputs[{i}].scale"),
+                    format!("must be finite and non-zero, got {}", input.scale),
+                );
+            }
+        }
+        if self.outputs.is_empty() {
+            bad(
+                format!("{prefix}.outputs"),
+                "at least one output is needed".into(),
+            );
+        }
+        let mut driven: Vec<CylinderGroup> = Vec::new();
+        let mut speed_outputs = 0;
+        for (i, o) in self.outputs.iter().enumerate() {
+            let key = format!("{prefix}.outputs[{i}]");
+            if !o.gain_m_s.is_finite() {
+                bad(
+                    format!("{key}.gain_m_s"),
+                    format!("must be finite, got {}", o.gain_m_s),
+                );
+            }
+            match o.drive {
+                Drive::SpeedLimit => {
+                    speed_outputs += 1;
+                    if o.groups.is_some() {
+                        bad(
+                            format!("{key}.groups"),
+                            "a speed_limit output drives no cylinders".into(),
+                        );
+                    }
+                }
+                Drive::Cylinders => {
+                    let groups = o.groups();
+                    if groups.is_empty() {
+                        bad(format!("{key}.groups"), "no cylinder group to drive".into());
+                    }
+                    for g in groups {
+                        if driven.contains(&g) {
+                            bad(
+                                format!("{key}.groups"),
+                                format!(
+                                    "the {g:?} cylinders are already driven by another output or listed twice"
+                                ),
+                            );
+                        }
+                        driven.push(g);
+                    }
+                }
+            }
+        }
+        if speed_outputs > 1 {
+            bad(
+                format!("{prefix}.outputs"),
+                "more than one output drives the speed limit".into(),
+            );
+        }
+        out
+    }
+}
+
+/// The fuzzy controller's memory.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct FuzzyState {
+    previous_error: Option<f64>,
+    error_rate: f64,
+}
+
+/// Mamdani fuzzy control of the cylinders from a rule base.
+#[derive(Debug, Clone)]
+pub struct FuzzyController {
+    config: FuzzyConfig,
+    fis: Fis,
+    /// For each configured output, the index of the rule-base output.
+    output_index: Vec<usize>,
+    state: FuzzyState,
+    last_inputs: Vec<f64>,
+    last_outputs: Vec<f64>,
+}
+
+impl FuzzyController {
+    /// Pairs a configuration with a loaded rule base, checking that they fit together.
+    pub fn new(config: FuzzyConfig, fis: Fis) -> Result<Self, ControllerError> {
+        let problems = config.problems("controller");
+        if !problems.is_empty() {
+            return Err(ControllerError::Invalid(problems));
+        }
+        let output_index = match_to_rule_base(&config, &fis)?;
+        Ok(FuzzyController {
+            last_inputs: vec![f64::NAN; fis.inputs().len()],
+            last_outputs: vec![f64::NAN; fis.outputs().len()],
+            config,
+            fis,
+            output_index,
+            state: FuzzyState::default(),
+        })
+    }
+
+    pub fn fis(&self) -> &Fis {
+        &self.fis
+    }
+
+    pub fn config(&self) -> &FuzzyConfig {
+        &self.config
+    }
+
+    fn error_and_rate(&mut self, obs: &Observation) -> (f64, f64) {
+        let (r, y) = self.config.measurement.oriented(self.config.target, obs);
+        let e = r - y;
+        let dt = obs.dt_s;
+        if let Some(prev) = self.state.previous_error
+            && dt > 0.0
+        {
+            let raw = (e - prev) / dt;
+            let tf = self.config.rate_filter_s;
+            self.state.error_rate += dt / (tf + dt) * (raw - self.state.error_rate);
+        }
+        self.state.previous_error = Some(e);
+        (e, self.state.error_rate)
+    }
+
+    fn command(&self, obs: &Observation, outputs: &[f64]) -> Command {
+        let mut cmd = Command::hold();
+        for (o, &m) in self.config.outputs.iter().zip(&self.output_index) {
+            let value = o.gain_m_s * outputs[m];
+            match o.drive {
+                Drive::Cylinders => cmd.set_differential_rate(&o.groups(), obs.uphill_side, value),
+                Drive::SpeedLimit => {
+                    cmd.speed_limit_m_s = (value < 0.0).then(|| (obs.speed_m_s + value).max(0.0));
+                }
+            }
+        }
+        cmd
+    }
+}
+
+fn match_to_rule_base(config: &FuzzyConfig, fis: &Fis) -> Result<Vec<usize>, ControllerError> {
+    let mut problems = Vec::new();
+    if config.inputs.len() != fis.inputs().len() {
+        problems.push(Problem {
+            key: "controller.inputs".into(),
+            message: format!(
+                "{} inputs configured, but the rule base `{}` has {}",
+                config.inputs.len(),
+                fis.name(),
+                fis.inputs().len()
+            ),
+        });
+    }
+    let mut index = Vec::new();
+    for (i, o) in config.outputs.iter().enumerate() {
+        match fis.output_index(&o.output) {
+            Some(m) => index.push(m),
+            None => {
+                let names: Vec<&str> = fis.outputs().iter().map(|v| v.name.as_str()).collect();
+                problems.push(Problem {
+                    key: format!("controller.outputs[{i}].output"),
+                    message: format!(
+                        "the rule base `{}` has no output `{}` (it has {})",
+                        fis.name(),
+                        o.output,
+                        names.join(", ")
+                    ),
+                });
+            }
+        }
+    }
+    if problems.is_empty() {
+        Ok(index)
+    } else {
+        Err(ControllerError::Invalid(problems))
+    }
+}
+
+impl Controller for FuzzyController {
+    fn update(&mut self, obs: &Observation) -> Command {
+        let (e, ec) = self.error_and_rate(obs);
+        let measured = self.config.measurement.value(obs);
+        let inputs: Vec<f64> = self
+            .config
+            .inputs
+            .iter()
+            .map(|input| {
+                input.scale
+                    * match input.signal {
+                        FuzzySignal::Error => e,
+                        FuzzySignal::ErrorRate => ec,
+                        FuzzySignal::Measurement => measured,
+                        FuzzySignal::SpeedMS => obs.speed_m_s,
+                    }
+            })
+            .collect();
+        self.last_inputs.clone_from(&inputs);
+        match self.fis.eval(&inputs) {
+            Ok(outputs) => {
+                let cmd = self.command(obs, &outputs);
+                self.last_outputs = outputs;
+                cmd
+            }
+            // Only a non-finite observation gets here (the input count is checked when the
+            // controller is built): hold rather than act on it.
+            Err(_) => {
+                self.last_outputs.fill(f64::NAN);
+                Command::hold()
+            }
+        }
+    }
+
+    fn reset(&mut self) {
+        self.state = FuzzyState::default();
+        self.last_inputs.fill(f64::NAN);
+        self.last_outputs.fill(f64::NAN);
+    }
+
+    fn name(&self) -> &str {
+        "fuzzy"
+    }
+
+    /// `fuzzy.in.<input>` for each rule-base input (after scaling), `fuzzy.out.<output>` for
+    /// each rule-base output (before the gains).
+    fn signal_names(&self) -> Vec<String> {
+        let ins = self
+            .fis
+            .inputs()
+            .iter()
+            .map(|v| format!("fuzzy.in.{}", v.name));
+        let outs = self
+            .fis
+            .outputs()
+            .iter()
+            .map(|v| format!("fuzzy.out.{}", v.name));
+        ins.chain(outs).collect()
+    }
+
+    fn signal_values(&self) -> Vec<f64> {
+        self.last_inputs
+            .iter()
+            .chain(&self.last_outputs)
+            .copied()
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+
+    use super::*;
+    use crate::boundary::{CylinderCommand, CylinderId, Side};
+
+    fn asset(name: &str) -> Fis {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../assets/fuzzy")
+            .join(name);
+        Fis::load(path).unwrap()
+    }
+
+    fn observation(index: f64, uphill: Side) -> Observation {
+        Observation {
+            dt_s: 0.01,
+            speed_m_s: 9.0,
+            index_whole: index,
+            index_front: index,
+            index_rear: index,
+            uphill_side: uphill,
+            ..Observation::default()
+        }
+    }
+
+    fn rate(cmd: &Command, id: CylinderId) -> f64 {
+        match cmd.cylinder(id) {
+            CylinderCommand::Rate { m_s } => m_s,
+            other => panic!("{id:?}: {other:?}"),
+        }
+    }
+
+    fn e_ec_controller() -> FuzzyController {
+        let config = FuzzyConfig {
+            rule_base: "anti_rollover_e_ec.toml".into(),
+            ..FuzzyConfig::default()
+        };
+        FuzzyController::new(config, asset("anti_rollover_e_ec.toml")).unwrap()
+    }
+
+    #[test]
+    fn e_ec_controller_raises_the_downhill_side_when_below_target() {
+        let mut c = e_ec_controller();
+        // Index 0.2, target 0.5: e = 0.3, ke e = 1.8 (between PS and PM), ec = 0 on the first
+        // tick. The table's ZO column gives PS/PM: u > 0, so the downhill (right) side rises.
+        let cmd = c.update(&observation(0.2, Side::Left));
+        assert!(rate(&cmd, CylinderId::RearRight) > 0.0);
+        assert_eq!(
+            rate(&cmd, CylinderId::RearLeft),
+            -rate(&cmd, CylinderId::RearRight)
+        );
+        assert!(rate(&cmd, CylinderId::BogieRight) > 0.0);
+        // The command is gain * the rule base's own output for the same inputs.
+        let u = c.fis().eval(&[1.8, 0.0]).unwrap()[0];
+        assert!((rate(&cmd, CylinderId::FrontRight) - u * 0.1 / 3.0).abs() < 1e-15);
+        assert_eq!(c.signal_values()[..2], [6.0 * 0.3, 0.0]);
+    }
+
+    #[test]
+    fn on_target_and_steady_the_e_ec_controller_is_silent() {
+        let mut c = e_ec_controller();
+        let cmd = c.update(&observation(0.5, Side::Right));
+        // e = ec = 0: ZO/ZO -> ZO, symmetric about 0.
+        assert!(rate(&cmd, CylinderId::FrontLeft).abs() < 1e-12);
+    }
+
+    #[test]
+    fn error_rate_is_the_filtered_derivative_and_reset_clears_it() {
+        let mut c = e_ec_controller();
+        c.update(&observation(0.5, Side::Left));
+        c.update(&observation(0.49, Side::Left));
+        // e went 0 -> 0.01 in 0.01 s: raw rate 1 /s, filtered by dt/(tf+dt) = 1/3.
+        let ec = c.state.error_rate;
+        assert!((ec - 1.0 / 3.0).abs() < 1e-9, "{ec}");
+        c.reset();
+        assert_eq!(c.state, FuzzyState::default());
+    }
+
+    #[test]
+    fn table2_controller_drives_groups_and_the_speed_limit() {
+        let config = FuzzyConfig {
+            rule_base: "table2_stability_level.toml".into(),
+            inputs: vec![FuzzyInput {
+                signal: FuzzySignal::Measurement,
+                scale: 1.0,
+            }],
+            outputs: vec![
+                FuzzyOutput {
+                    output: "FIRST".into(),
+                    drive: Drive::Cylinders,
+                    groups: Some(vec![CylinderGroup::Front]),
+                    gain_m_s: 0.1,
+                },
+                FuzzyOutput {
+                    output: "SECOND".into(),
+                    drive: Drive::Cylinders,
+                    groups: Some(vec![CylinderGroup::Bogie]),
+                    gain_m_s: 0.1,
+                },
+                FuzzyOutput {
+                    output: "END".into(),
+                    drive: Drive::Cylinders,
+                    groups: Some(vec![CylinderGroup::Rear]),
+                    gain_m_s: 0.1,
+                },
+                FuzzyOutput {
+                    output: "SPEED".into(),
+                    drive: Drive::SpeedLimit,
+                    groups: None,
+                    gain_m_s: 2.0,
+                },
+            ],
+            ..FuzzyConfig::default()
+        };
+        let mut c = FuzzyController::new(config, asset("table2_stability_level.toml")).unwrap();
+        // Index -0.2 is level L1 only: FIRST PS, SECOND PS, END PB (extend downhill), SPEED M.
+        let cmd = c.update(&observation(-0.2, Side::Left));
+        let y = c.fis().eval(&[-0.2]).unwrap();
+        assert!(y[1] > 0.0 && y[2] > 0.0 && y[3] > y[2]);
+        assert!((rate(&cmd, CylinderId::RearRight) - 0.1 * y[3]).abs() < 1e-15);
+        assert!((rate(&cmd, CylinderId::BogieRight) - 0.1 * y[2]).abs() < 1e-15);
+        // SPEED is M, symmetric about 0: the adjustment rounds to +-1e-17, no real slowdown.
+        assert!(cmd.speed_limit_m_s.is_none_or(|v| (v - 9.0).abs() < 1e-12));
+        // Index 1.0 is L7: SPEED NB asks to slow down by 2 m/s * |centroid of NB|.
+        let cmd = c.update(&observation(1.0, Side::Left));
+        let y = c.fis().eval(&[1.0]).unwrap();
+        assert_eq!(cmd.speed_limit_m_s, Some(9.0 + 2.0 * y[0]));
+    }
+
+    #[test]
+    fn mismatched_rule_base_is_reported_by_key() {
+        let config = FuzzyConfig {
+            rule_base: "x.toml".into(),
+            outputs: vec![FuzzyOutput {
+                output: "v".into(),
+                drive: Drive::Cylinders,
+                groups: None,
+                gain_m_s: 0.1,
+            }],
+            ..FuzzyConfig::default()
+        };
+        let err = FuzzyController::new(config, asset("table2_stability_level.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("controller.inputs: 2 inputs configured, but the rule base `table2_stability_level` has 1"), "{err}");
+        assert!(err.contains("controller.outputs[0].output: the rule base `table2_stability_level` has no output `v`"), "{err}");
+    }
+}
