@@ -173,8 +173,10 @@ impl Stance {
     }
 }
 
-/// The lowest speed in (0, v_max] at which `index(v)` falls to zero, by bisection; `Some(0)` when
-/// it is not positive at rest, `None` when it stays positive.
+/// The lowest speed in (0, v_max] at which `angle(v)` falls to zero, by bisection; `Some(0)` when
+/// it is not positive at rest, `None` when it stays positive. It takes the tip angle γ, not
+/// tan γ: a force that swings past the perpendicular (γ > 90°) makes tan γ negative without
+/// tipping anything.
 fn critical_speed(index: impl Fn(f64) -> f64) -> Option<f64> {
     const V_MAX: f64 = 100.0;
     if index(0.0) <= 0.0 {
@@ -253,12 +255,12 @@ pub fn static_analysis(
                         .sqrt()
                 }),
                 v_slope_paper_axis_m_s: speed(&|a| {
-                    stance.paper_axis(chassis, &g_slope, a, downhill).index
+                    stance.paper_axis(chassis, &g_slope, a, downhill).angle_rad
                 }),
                 v_slope_polygon_m_s: speed(&|a| {
                     stance
                         .polygon_min(&g_slope, a)
-                        .map_or(f64::NEG_INFINITY, |e| e.2.index)
+                        .map_or(f64::NEG_INFINITY, |e| e.2.angle_rad)
                 }),
             }
         })

@@ -25,6 +25,8 @@ enum Command {
     /// The paper's section 3 analysis: static index on a side slope and the quasi-static
     /// rollover speed over articulation angles.
     Static(commands::static_analysis::Args),
+    /// Evaluate a fuzzy rule base (TOML or MATLAB .fis) at one input, like `evalfis`.
+    FuzzyEval(commands::fuzzy_eval::Args),
 }
 
 fn main() -> ExitCode {
@@ -32,6 +34,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Kinematics(args) => commands::kinematics::run(&args),
         Command::Static(args) => commands::static_analysis::run(&args),
+        Command::FuzzyEval(args) => commands::fuzzy_eval::run(&args),
     };
     match result {
         Ok(code) => code,

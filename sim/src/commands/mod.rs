@@ -1,5 +1,6 @@
 //! One module per subcommand.
 
+pub mod fuzzy_eval;
 pub mod kinematics;
 pub mod static_analysis;
 

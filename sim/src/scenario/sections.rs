@@ -134,18 +134,8 @@ pub struct RoughnessGenerator {
     pub correlation_length_m: f64,
 }
 
-/// The controller that drives the cylinders.
-///
-/// Placeholder until `controllers::ControllerConfig` (with its `pid` and `fuzzy` variants) lands:
-/// the scenario only needs the type to be `Deserialize + Serialize + Default + Clone + PartialEq +
-/// Debug` with a `type` tag, so swapping is replacing this enum by a `pub use`.
-#[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
-pub enum ControllerConfig {
-    /// Open loop: the cylinders hold their initial lengths.
-    #[default]
-    None,
-}
+/// The controller that drives the cylinders: `none`, `pid` or `fuzzy`, from the controllers crate.
+pub use controllers::ControllerConfig;
 
 /// The physics and control clocks.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

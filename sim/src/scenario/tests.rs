@@ -79,7 +79,7 @@ fn defaults_are_filled_and_printed() {
     assert_eq!(s.seed, 0);
     assert_eq!(s.terrain, Terrain::Plane(PlaneTerrain::default()));
     assert_eq!(s.terrain.friction(), 0.8);
-    assert_eq!(s.controller, ControllerConfig::None);
+    assert_eq!(s.controller, ControllerConfig::None {});
     assert_eq!(s.timing, Timing::default());
     assert_eq!(s.timing.solver_iterations, 4);
     assert_eq!(s.output.log_period_s, 0.01);

@@ -112,7 +112,9 @@ pub(crate) fn validate(s: &Scenario, limits: &Limits) -> Result<(), Vec<Problem>
     }
     terrain(&mut c, &s.terrain);
     manoeuvre(&mut c, &s.manoeuvre, &s.terrain, limits);
-    // controller: the controllers crate validates its own configuration (hook for the swap).
+    for p in s.controller.validate() {
+        c.fail(&p.key, p.message);
+    }
     let dt = s.timing.dt_s;
     c.range("timing.dt_s", dt, 1e-5, 0.01);
     if !(1..=64).contains(&s.timing.solver_iterations) {

@@ -1,0 +1,158 @@
+//! The `chassis-sim` command line as a user meets it: commands that work with no arguments on a
+//! fresh checkout, and bad input that fails with exit code 2 and a message naming the mistake.
+
+use std::process::{Command, Output};
+
+fn chassis_sim(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_chassis-sim"))
+        .args(args)
+        .current_dir(std::env::temp_dir())
+        .output()
+        .expect("the binary runs")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn repo(path: &str) -> String {
+    format!("{}/../{path}", env!("CARGO_MANIFEST_DIR"))
+}
+
+#[test]
+fn kinematics_with_no_arguments_reports_the_nominal_pose() {
+    let o = chassis_sim(&["kinematics"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("JSON");
+    assert_eq!(v["tyres"].as_array().map(Vec::len), Some(6));
+    assert_eq!(
+        v["index_at_rest"]["paper_axis"]["tyres"],
+        serde_json::json!([2, 6])
+    );
+    let index = v["index_at_rest"]["paper_axis"]["index"]
+        .as_f64()
+        .expect("index");
+    let (d, h) = (
+        v["index_at_rest"]["paper_axis"]["d_m"].as_f64().expect("d"),
+        v["index_at_rest"]["paper_axis"]["h_m"].as_f64().expect("h"),
+    );
+    // Straight on level ground the 2-6 axis is the right side: d is half the track.
+    assert!((d - 0.513).abs() < 1e-6, "d = {d}");
+    assert!((index - d / h).abs() < 1e-5);
+    assert!(
+        v["tyres"]
+            .as_array()
+            .expect("tyres")
+            .iter()
+            .all(|t| t["on_ground"] == true)
+    );
+}
+
+#[test]
+fn kinematics_applies_pose_settings() {
+    let o = chassis_sim(&[
+        "kinematics",
+        "--pose",
+        "articulation_deg=30",
+        "--pose",
+        "rear_deg=50",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("JSON");
+    assert_eq!(v["pose"]["articulation_deg"], 30.0);
+    assert_eq!(v["pose"]["swing_deg"]["rear_right"], 50.0);
+}
+
+#[test]
+fn static_with_no_arguments_prints_the_table() {
+    let o = chassis_sim(&["static"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    for angle in ["0.0", "5.0", "25.0", "30.0"] {
+        assert!(
+            text.lines().any(|l| l.trim_start().starts_with(angle)),
+            "no row {angle}:\n{text}"
+        );
+    }
+    let o = chassis_sim(&["static", "--json", "--articulation-deg", "25"]);
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("JSON");
+    let rows = v["rows"].as_array().expect("rows");
+    assert_eq!(
+        rows.last().map(|r| r["articulation_deg"].clone()),
+        Some(serde_json::json!(25.0))
+    );
+}
+
+#[test]
+fn bad_input_exits_2_naming_the_mistake() {
+    for (args, needle) in [
+        (vec!["kinematics", "--pose", "ankle_deg=3"], "ankle_deg"),
+        (vec!["kinematics", "--pose", "rear_deg=90"], "swing range"),
+        (
+            vec!["kinematics", "--pose", "articulation_deg=abc"],
+            "articulation_deg",
+        ),
+        (
+            vec!["kinematics", "/no/such/chassis.toml"],
+            "/no/such/chassis.toml",
+        ),
+        (vec!["static", "--slope-deg", "60"], "--slope-deg"),
+        (
+            vec!["static", "--articulation-deg", "40"],
+            "--articulation-deg",
+        ),
+    ] {
+        let o = chassis_sim(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        assert!(stderr(&o).contains(needle), "{args:?}: {}", stderr(&o));
+        assert!(!stderr(&o).contains("panicked"));
+    }
+}
+
+#[test]
+fn a_bad_chassis_file_names_file_and_key() {
+    let text =
+        chassis_model::model::DEFAULT_CHASSIS_TOML.replace("radius_m = 0.26", "radius_m = -0.26");
+    let path = std::env::temp_dir().join("chassis_sim_cli_bad_radius.toml");
+    std::fs::write(&path, text).expect("write");
+    let o = chassis_sim(&["kinematics", path.to_str().expect("utf-8")]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(
+        e.contains("chassis_sim_cli_bad_radius.toml") && e.contains("wheel.radius_m"),
+        "{e}"
+    );
+}
+
+#[test]
+fn fuzzy_eval_gives_the_same_numbers_for_toml_and_fis() {
+    let toml = chassis_sim(&[
+        "fuzzy-eval",
+        &repo("assets/fuzzy/anti_rollover_e_ec.toml"),
+        "--input",
+        "0.7,-1.2",
+    ]);
+    let fis = chassis_sim(&[
+        "fuzzy-eval",
+        &repo("assets/fuzzy/anti_rollover_e_ec.fis"),
+        "--input",
+        "0.7,-1.2",
+    ]);
+    assert!(
+        toml.status.success() && fis.status.success(),
+        "{}",
+        stderr(&toml)
+    );
+    assert_eq!(stdout(&toml), stdout(&fis));
+    let wrong = chassis_sim(&[
+        "fuzzy-eval",
+        &repo("assets/fuzzy/anti_rollover_e_ec.fis"),
+        "--input",
+        "1",
+    ]);
+    assert_eq!(wrong.status.code(), Some(2));
+}
