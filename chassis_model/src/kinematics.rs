@@ -226,7 +226,8 @@ impl<'a> Kinematics<'a> {
         }
     }
 
-    /// The pose of the body a cylinder's base is fixed to.
+    /// The body a leg is hinged to, which also carries the base of the leg's cylinder: a frame,
+    /// or the front leg for a bogie.
     pub fn cylinder_parent(id: CylinderId) -> BodyId {
         match id.kind {
             LegKind::Rear => BodyId::RearFrame,

@@ -17,3 +17,4 @@
 
 pub mod hydraulics;
 pub mod scenario;
+pub mod vehicle;

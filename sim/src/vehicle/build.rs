@@ -1,0 +1,296 @@
+//! Building the vehicle's bodies, colliders and joints.
+
+use super::convert;
+use chassis_model::description::WaistAxis;
+use chassis_model::{BodyId, Chassis, CylinderId, Kinematics, LegKind, Pose, Tyre};
+use nalgebra::{Isometry3, Point3};
+use rapier3d::prelude::*;
+
+/// Collision group of the vehicle: its bodies never collide with each other.
+const VEHICLE: Group = Group::GROUP_1;
+
+/// Joint motor gains that make a driven joint behave as rigid as the engine allows.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactModel {
+    /// Cylinder position servo: N/m and N·s/m (the valve and oil column, stiff).
+    pub cylinder_stiffness_n_m: f32,
+    pub cylinder_damping_n_s_m: f32,
+    /// Steering servo: N·m/rad and N·m·s/rad.
+    pub steering_stiffness_n_m_rad: f32,
+    pub steering_damping_n_m_s_rad: f32,
+    /// Drive motor: N·m·s/rad per rad/s of speed error, and the torque limit per wheel.
+    pub drive_damping_n_m_s: f32,
+    pub drive_max_torque_n_m: f32,
+}
+
+impl Default for ContactModel {
+    fn default() -> Self {
+        Self {
+            cylinder_stiffness_n_m: 5.0e7,
+            cylinder_damping_n_s_m: 5.0e5,
+            steering_stiffness_n_m_rad: 5.0e6,
+            steering_damping_n_m_s_rad: 2.0e5,
+            drive_damping_n_m_s: 1.0e6,
+            drive_max_torque_n_m: 5.0e3,
+        }
+    }
+}
+
+/// Handles of everything the step loop touches, in model order.
+#[derive(Debug, Clone)]
+pub struct Vehicle {
+    /// Every body, in [`BodyId::all`] order.
+    pub bodies: Vec<(BodyId, RigidBodyHandle)>,
+    pub wheel_colliders: [ColliderHandle; 6],
+    /// Rear and front frame boxes (a frame touching the ground is a rollover).
+    pub frame_colliders: [ColliderHandle; 2],
+    pub waist: ImpulseJointHandle,
+    /// Leg hinges, in [`CylinderId::ALL`] order.
+    pub hinges: [ImpulseJointHandle; 6],
+    /// Cylinder prismatic joints (barrel → rod), in [`CylinderId::ALL`] order.
+    pub cylinders: [ImpulseJointHandle; 6],
+    /// Cylinder lengths at assembly: the prismatic coordinate is measured from them.
+    pub assembly_length_m: [f64; 6],
+    /// Wheel spin joints, in tyre order.
+    pub wheels: [ImpulseJointHandle; 6],
+}
+
+impl Vehicle {
+    pub fn body(&self, id: BodyId) -> RigidBodyHandle {
+        self.bodies
+            .iter()
+            .find(|(b, _)| *b == id)
+            .map(|(_, h)| *h)
+            .unwrap_or_else(|| unreachable!("every body is built"))
+    }
+}
+
+fn vehicle_groups() -> InteractionGroups {
+    InteractionGroups::new(VEHICLE, !VEHICLE, InteractionTestMode::And)
+}
+
+fn mass_properties(k: &Kinematics<'_>, chassis: &Chassis, body: BodyId) -> MassProperties {
+    let d = chassis.description();
+    let (mass, cm) = k.body_cm_local(body);
+    let inertia = match body {
+        BodyId::RearFrame => d.rear_frame.inertial.inertia_kg_m2,
+        BodyId::FrontFrame => d.front_frame.inertial.inertia_kg_m2,
+        BodyId::Leg(c) => match c.kind {
+            LegKind::Rear => d.rear_leg.inertial.inertia_kg_m2,
+            LegKind::Front => d.front_leg.inertial.inertia_kg_m2,
+            LegKind::Bogie => d.bogie.inertial.inertia_kg_m2,
+        },
+        BodyId::Wheel(_) => d.wheel.inertia_kg_m2,
+        // Slender tubes along x: m·L²/12 across, a thin shell's m·r² along.
+        BodyId::Barrel(c) | BodyId::Rod(c) => {
+            let (lo, _) = chassis.mechanism(c.kind).stroke_limits();
+            let across = mass * lo * lo / 12.0;
+            [mass * 0.04 * 0.04, across, across]
+        }
+    };
+    MassProperties::new(
+        convert::point(&cm),
+        mass as f32,
+        Vector::new(inertia[0] as f32, inertia[1] as f32, inertia[2] as f32),
+    )
+}
+
+/// Build the machine at a pose, with its rear frame at `world_from_rear`. Gravity, ground and
+/// stepping are the caller's.
+pub fn build_vehicle(
+    world: &mut PhysicsWorld,
+    chassis: &Chassis,
+    pose: &Pose,
+    world_from_rear: &Isometry3<f64>,
+    model: &ContactModel,
+) -> Vehicle {
+    let k = Kinematics::new(chassis);
+    let config = k.configuration(pose);
+    let bodies: Vec<(BodyId, RigidBodyHandle)> = config
+        .bodies
+        .iter()
+        .map(|(id, g)| {
+            let mut b = RigidBodyBuilder::dynamic()
+                .pose(convert::pose(&(world_from_rear * g)))
+                .additional_mass_properties(mass_properties(&k, chassis, *id))
+                .can_sleep(false);
+            if matches!(id, BodyId::Wheel(_)) {
+                b = b.allow_fast_rotation(true);
+            }
+            (*id, world.bodies.insert(b))
+        })
+        .collect();
+    let handle = |id: BodyId| {
+        bodies
+            .iter()
+            .find(|(b, _)| *b == id)
+            .map(|(_, h)| *h)
+            .unwrap_or_else(|| unreachable!("every body is built"))
+    };
+    let local = |id: BodyId, p: Point3<f64>| convert::point(&(config.body(id).inverse() * p));
+
+    let d = chassis.description();
+    let frame_colliders = [BodyId::RearFrame, BodyId::FrontFrame].map(|id| {
+        let f = if id == BodyId::RearFrame {
+            &d.rear_frame
+        } else {
+            &d.front_frame
+        };
+        let h = f.box_half_extents_m;
+        let c = ColliderBuilder::cuboid(h[0] as f32, h[1] as f32, h[2] as f32)
+            .translation(convert::point(&Point3::from(f.box_center_m)))
+            .density(0.0)
+            .collision_groups(vehicle_groups());
+        world
+            .colliders
+            .insert_with_parent(c, handle(id), &mut world.bodies)
+    });
+    let wheel_colliders = Tyre::ALL.map(|t| {
+        let c = ColliderBuilder::ball(chassis.wheel_radius() as f32)
+            .density(0.0)
+            .friction(d.wheel.friction as f32)
+            .friction_combine_rule(CoefficientCombineRule::Min)
+            .restitution(0.0)
+            .collision_groups(vehicle_groups());
+        world
+            .colliders
+            .insert_with_parent(c, handle(BodyId::Wheel(t)), &mut world.bodies)
+    });
+
+    let waist = world.impulse_joints.insert(
+        handle(BodyId::RearFrame),
+        handle(BodyId::FrontFrame),
+        waist_joint(chassis, model),
+        true,
+    );
+
+    let hinges = CylinderId::ALL.map(|id| {
+        let parent = Kinematics::cylinder_parent(id);
+        let hinge = config.body(BodyId::Leg(id)) * Point3::origin();
+        let m = chassis.mechanism(id.kind);
+        let axis = Kinematics::hinge_axis(id);
+        let joint = RevoluteJointBuilder::new(convert::vec(&axis))
+            .local_anchor1(local(parent, hinge))
+            .local_anchor2(Vector::ZERO)
+            .limits([m.swing_min_rad as f32, m.swing_max_rad as f32])
+            .contacts_enabled(false);
+        world
+            .impulse_joints
+            .insert(handle(parent), handle(BodyId::Leg(id)), joint, true)
+    });
+
+    let wheels = Tyre::ALL.map(|t| {
+        let carrier = BodyId::Leg(Kinematics::wheel_carrier(t));
+        let centre = config.wheel_centres[t.index()];
+        let joint = RevoluteJointBuilder::new(Vector::Y)
+            .local_anchor1(local(carrier, centre))
+            .local_anchor2(Vector::ZERO)
+            .motor_model(MotorModel::ForceBased)
+            .motor_velocity(0.0, model.drive_damping_n_m_s)
+            .motor_max_force(model.drive_max_torque_n_m)
+            .contacts_enabled(false);
+        world
+            .impulse_joints
+            .insert(handle(carrier), handle(BodyId::Wheel(t)), joint, true)
+    });
+
+    let assembly_length_m = config.cylinder_length_m;
+    let cylinders = CylinderId::ALL.map(|id| {
+        let (b, c) = k.cylinder_ends(id, pose);
+        let parent = Kinematics::cylinder_parent(id);
+        let (barrel, rod) = (BodyId::Barrel(id), BodyId::Rod(id));
+        let base = SphericalJointBuilder::new()
+            .local_anchor1(local(parent, b))
+            .local_anchor2(Vector::ZERO)
+            .contacts_enabled(false);
+        world
+            .impulse_joints
+            .insert(handle(parent), handle(barrel), base, true);
+        let end = SphericalJointBuilder::new()
+            .local_anchor1(Vector::ZERO)
+            .local_anchor2(local(BodyId::Leg(id), c))
+            .contacts_enabled(false);
+        world
+            .impulse_joints
+            .insert(handle(rod), handle(BodyId::Leg(id)), end, true);
+        let l0 = assembly_length_m[id.index()];
+        let (lo, hi) = chassis.mechanism(id.kind).stroke_limits();
+        let ratings = chassis.ratings();
+        let actuator = PrismaticJointBuilder::new(Vector::X)
+            .local_anchor1(Vector::ZERO)
+            .local_anchor2(local(rod, b))
+            .limits([(lo - l0) as f32, (hi - l0) as f32])
+            .motor_model(MotorModel::ForceBased)
+            .motor_position(
+                0.0,
+                model.cylinder_stiffness_n_m,
+                model.cylinder_damping_n_s_m,
+            )
+            .motor_max_force(ratings.max_push_n as f32)
+            .contacts_enabled(false);
+        world
+            .impulse_joints
+            .insert(handle(barrel), handle(rod), actuator, true)
+    });
+
+    Vehicle {
+        bodies,
+        wheel_colliders,
+        frame_colliders,
+        waist,
+        hinges,
+        cylinders,
+        assembly_length_m,
+        wheels,
+    }
+}
+
+/// The waist: linear axes locked; each rotation as the description says.
+fn waist_joint(chassis: &Chassis, model: &ContactModel) -> GenericJoint {
+    let axes = chassis.waist_axes();
+    let joint_axes = [JointAxis::AngZ, JointAxis::AngY, JointAxis::AngX];
+    let masks = [
+        JointAxesMask::ANG_Z,
+        JointAxesMask::ANG_Y,
+        JointAxesMask::ANG_X,
+    ];
+    let mut locked = JointAxesMask::LIN_AXES;
+    for (axis, mask) in axes.iter().zip(masks) {
+        if matches!(axis, WaistAxis::Locked) {
+            locked |= mask;
+        }
+    }
+    let mut b = GenericJointBuilder::new(locked).contacts_enabled(false);
+    for (axis, joint_axis) in axes.iter().zip(joint_axes) {
+        match **axis {
+            WaistAxis::Locked => {}
+            WaistAxis::Free { min_deg, max_deg } => {
+                b = b.limits(
+                    joint_axis,
+                    [min_deg.to_radians() as f32, max_deg.to_radians() as f32],
+                );
+            }
+            WaistAxis::Actuated {
+                min_deg,
+                max_deg,
+                max_torque_n_m,
+                ..
+            } => {
+                b = b
+                    .limits(
+                        joint_axis,
+                        [min_deg.to_radians() as f32, max_deg.to_radians() as f32],
+                    )
+                    .motor_model(joint_axis, MotorModel::ForceBased)
+                    .motor_position(
+                        joint_axis,
+                        0.0,
+                        model.steering_stiffness_n_m_rad,
+                        model.steering_damping_n_m_s_rad,
+                    )
+                    .motor_max_force(joint_axis, max_torque_n_m as f32);
+            }
+        }
+    }
+    b.build()
+}

@@ -1,0 +1,24 @@
+//! The chassis as a Rapier articulated rigid-body model.
+//!
+//! Every body of [`chassis_model::BodyId`] becomes a rigid body placed where the kinematics puts
+//! it; the joints are all impulse joints (maximal coordinates), because the cylinders close a
+//! loop at every leg (frame → barrel → rod → leg → frame), impulse joints write back the
+//! constraint impulses the cylinder forces are read from, and the engine notes measured this
+//! layout stable for the vehicle. The joints:
+//!
+//! - waist: one generic joint between the frames at W, linear axes locked, each rotation locked,
+//!   free with limits or driven, as the chassis description says (AngZ yaw, AngY pitch, AngX roll);
+//! - legs: a revolute hinge each, whose angle is the swing angle (both frames are parallel at
+//!   swing zero, so the joint's zero is the kinematics' zero);
+//! - wheels: a revolute spin joint each, driven by a velocity motor with a torque limit;
+//! - cylinders: parent → barrel spherical at B, barrel → rod prismatic along B→C (the actuator),
+//!   rod → leg spherical at C. The idle spin of barrel and rod about their own axis is harmless.
+
+mod build;
+pub(crate) mod convert;
+pub mod sense;
+
+pub use build::{ContactModel, Vehicle, build_vehicle};
+
+#[cfg(test)]
+mod tests;
