@@ -41,17 +41,9 @@
 
 use serde::{Deserialize, Serialize};
 
-/// A command to one cylinder, held by the actuator stage between control ticks.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub enum CylinderCommand {
-    /// Valve closed: zero speed, full holding force.
-    #[default]
-    Hold,
-    /// Servo the rod to this length (pin to pin), metres.
-    Length { target_m: f64 },
-    /// Move the rod at this speed, m/s (positive extends).
-    Rate { m_s: f64 },
-}
+/// A command to one cylinder, held by the actuator stage between control ticks: the
+/// controllers' own type, so a controller's output reaches the valve unchanged.
+pub use controllers::CylinderCommand;
 
 /// The fixed description of one cylinder and its supply. Validate with [`CylinderSpec::validate`]
 /// (done by [`Cylinder::new`]).
@@ -100,6 +92,22 @@ impl CylinderSpec {
             max_length_m,
             servo_gain_per_s: 5.0,
             end_band_m: 0.005,
+        }
+    }
+
+    /// The cylinder of one leg of a chassis: bore, rod, supply and flow from its description,
+    /// the stroke from the leg's mounting triangle, valve and servo as in [`CylinderSpec::paper`].
+    pub fn from_chassis(chassis: &chassis_model::Chassis, kind: chassis_model::LegKind) -> Self {
+        let h = &chassis.description().hydraulics;
+        let (min_length_m, max_length_m) = chassis.mechanism(kind).stroke_limits();
+        Self {
+            bore_m: h.bore_m,
+            rod_m: h.rod_m,
+            supply_pressure_pa: h.supply_pressure_pa,
+            pump_flow_m3_s: h.pump_flow_l_min / 1000.0 / 60.0,
+            min_length_m,
+            max_length_m,
+            ..Self::paper(min_length_m, max_length_m)
         }
     }
 
@@ -435,6 +443,23 @@ mod tests {
                 force_n: 1.0e4,
             });
             each((i + 1) as f64 * DT, &out, length);
+        }
+    }
+
+    #[test]
+    fn the_shipped_chassis_cylinders_match_the_model_ratings() {
+        let chassis = chassis_model::Chassis::default_asset().expect("shipped chassis");
+        let r = chassis.ratings();
+        for kind in [
+            chassis_model::LegKind::Rear,
+            chassis_model::LegKind::Front,
+            chassis_model::LegKind::Bogie,
+        ] {
+            let spec = CylinderSpec::from_chassis(&chassis, kind);
+            assert!((spec.max_push_n() - r.max_push_n).abs() < 1e-6);
+            assert!((spec.max_pull_n() - r.max_pull_n).abs() < 1e-6);
+            assert!((spec.max_retract_speed_m_s() - r.max_retract_speed_m_s).abs() < 1e-12);
+            assert_eq!(spec.validate(), Ok(()));
         }
     }
 
