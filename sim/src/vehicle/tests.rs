@@ -71,11 +71,14 @@ impl Parked {
     }
 }
 
-// Open: measured 2026-12-13 with this build, the parked machine creeps at 1.2 cm/s along x while
-// the free waist pitch drifts (−0.5° after 1 s) and tyre 1 unloads completely: the rigid
-// four-wheel front support is statically indeterminate and the ball tyres have no radial
-// compliance, and the wheel brake is a velocity servo. Tyre compliance and a position-held
-// brake are the next step; the total load already matches m·g·cos 30° within 1 %.
+// Open, measured with this build (1/400 s, 8 substeps): parked, the machine creeps at 1.2 cm/s
+// while the bogie hinges drift (0.4-0.6° in 1 s, also on level ground), the free waist pitch
+// folds (−0.5° after 1 s) and tyres 1 and 2 unload. Cylinder servo stiffness from 5e6 to 5e8 N/m
+// gives identical results: the motor is already rigid, the error is the solver's convergence
+// on the cylinder loops (6 kg barrels and 3 kg rods between 300 kg frames). At 16 substeps the
+// drift falls below 0.1° and the loads look right (sum 8185 N against 8156 N) but creep stays
+// at 3.7 mm/s. Tyre compliance, a position-held brake and a better-conditioned joint layout are
+// the next step.
 #[test]
 #[ignore = "open: parked machine creeps 1.2 cm/s (no tyre compliance, velocity-servo brake)"]
 fn parked_on_30_degrees_the_ground_carries_m_g_cos_slope_and_nothing_creeps() {
