@@ -16,4 +16,5 @@
 //! ```
 
 pub mod hydraulics;
+pub mod metrics;
 pub mod scenario;

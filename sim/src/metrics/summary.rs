@@ -1,0 +1,228 @@
+//! The run summary (`summary.json`): extremes with their times, events, saturation counts.
+//!
+//! [`Summary::observe`] takes every logged step; the fields after `wheel_unloaded_fraction` are
+//! the caller's to fill. Absent values are `None`, written as JSON `null`. Non-finite values
+//! (an index of a force along the axis is +∞) never become an extreme.
+
+use super::{LiftoffEvent, Metrics, RolloverEvent};
+use chassis_model::CylinderId;
+use serde::{Deserialize, Serialize};
+
+/// How often one cylinder hit each limit, counted in logged steps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct SaturationCount {
+    pub force: u64,
+    pub speed: u64,
+    pub stroke: u64,
+}
+
+/// Per cylinder, named and ordered as [`CylinderId::ALL`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct SaturationCounts {
+    pub rear_left: SaturationCount,
+    pub rear_right: SaturationCount,
+    pub front_left: SaturationCount,
+    pub front_right: SaturationCount,
+    pub bogie_left: SaturationCount,
+    pub bogie_right: SaturationCount,
+}
+
+impl SaturationCounts {
+    pub fn get(&self, id: CylinderId) -> &SaturationCount {
+        [
+            &self.rear_left,
+            &self.rear_right,
+            &self.front_left,
+            &self.front_right,
+            &self.bogie_left,
+            &self.bogie_right,
+        ][id.index()]
+    }
+
+    pub fn get_mut(&mut self, id: CylinderId) -> &mut SaturationCount {
+        match id.index() {
+            0 => &mut self.rear_left,
+            1 => &mut self.rear_right,
+            2 => &mut self.front_left,
+            3 => &mut self.front_right,
+            4 => &mut self.bogie_left,
+            _ => &mut self.bogie_right,
+        }
+    }
+}
+
+/// How the run ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Status {
+    Completed,
+    Failed,
+}
+
+/// The `summary.json` of a run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Summary {
+    pub min_index: Option<f64>,
+    pub min_index_time_s: Option<f64>,
+    pub min_index_front: Option<f64>,
+    pub min_index_front_time_s: Option<f64>,
+    pub min_index_rear: Option<f64>,
+    pub min_index_rear_time_s: Option<f64>,
+    pub min_index_polygon: Option<f64>,
+    pub min_index_polygon_time_s: Option<f64>,
+    pub max_abs_ltr: Option<f64>,
+    pub first_liftoff_s: Option<f64>,
+    pub first_liftoff_tyre: Option<u8>,
+    pub liftoff_events: Vec<LiftoffEvent>,
+    pub rollover: bool,
+    pub rollover_time_s: Option<f64>,
+    /// `roll_limit:front_frame`, `roll_limit:rear_frame` or `body_contact:<body>`.
+    pub rollover_cause: Option<String>,
+    /// Largest |force| of any cylinder.
+    pub max_cylinder_force_n: Option<f64>,
+    pub saturation_counts: SaturationCounts,
+    /// Logged steps observed.
+    pub steps: u64,
+    /// Fraction of logged steps on which at least one wheel was below the lift-off threshold.
+    pub wheel_unloaded_fraction: Option<f64>,
+    #[serde(skip)]
+    unloaded_steps: u64,
+    // Filled by the caller.
+    pub steps_per_s: Option<f64>,
+    pub realtime_factor: Option<f64>,
+    /// `failed` until the caller says otherwise, so an unfinished run never reads as complete.
+    pub status: Status,
+    pub failure: Option<String>,
+    pub tilt_liftoff_deg: Option<f64>,
+    pub circle_liftoff_speed_m_s: Option<f64>,
+    /// The time series' [`super::ResultHasher`] value, 16 hex digits.
+    pub result_hash: Option<String>,
+}
+
+impl Default for Summary {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// Keep the first occurrence of the least finite value.
+fn track_min(value: f64, time_s: f64, min: &mut Option<f64>, at: &mut Option<f64>) {
+    if value.is_finite() && min.is_none_or(|m| value < m) {
+        *min = Some(value);
+        *at = Some(time_s);
+    }
+}
+
+fn track_max(value: f64, max: &mut Option<f64>) {
+    if value.is_finite() && max.is_none_or(|m| value > m) {
+        *max = Some(value);
+    }
+}
+
+impl Summary {
+    pub fn new() -> Self {
+        Self {
+            min_index: None,
+            min_index_time_s: None,
+            min_index_front: None,
+            min_index_front_time_s: None,
+            min_index_rear: None,
+            min_index_rear_time_s: None,
+            min_index_polygon: None,
+            min_index_polygon_time_s: None,
+            max_abs_ltr: None,
+            first_liftoff_s: None,
+            first_liftoff_tyre: None,
+            liftoff_events: Vec::new(),
+            rollover: false,
+            rollover_time_s: None,
+            rollover_cause: None,
+            max_cylinder_force_n: None,
+            saturation_counts: SaturationCounts::default(),
+            steps: 0,
+            wheel_unloaded_fraction: None,
+            unloaded_steps: 0,
+            steps_per_s: None,
+            realtime_factor: None,
+            status: Status::Failed,
+            failure: Some("the run did not finish".to_string()),
+            tilt_liftoff_deg: None,
+            circle_liftoff_speed_m_s: None,
+            result_hash: None,
+        }
+    }
+
+    /// Take one logged step and what the detectors reported on it.
+    pub fn observe(
+        &mut self,
+        m: &Metrics,
+        liftoffs: &[LiftoffEvent],
+        rollover: Option<&RolloverEvent>,
+    ) {
+        let t = m.time_s;
+        track_min(
+            m.index_whole.index,
+            t,
+            &mut self.min_index,
+            &mut self.min_index_time_s,
+        );
+        track_min(
+            m.index_front.index,
+            t,
+            &mut self.min_index_front,
+            &mut self.min_index_front_time_s,
+        );
+        track_min(
+            m.index_rear.index,
+            t,
+            &mut self.min_index_rear,
+            &mut self.min_index_rear_time_s,
+        );
+        if let Some(p) = &m.polygon {
+            track_min(
+                p.edge.index,
+                t,
+                &mut self.min_index_polygon,
+                &mut self.min_index_polygon_time_s,
+            );
+        }
+        for ltr in [m.ltr, m.ltr_front, m.ltr_rear].into_iter().flatten() {
+            track_max(ltr.abs(), &mut self.max_abs_ltr);
+        }
+        for e in liftoffs {
+            // Events come in step order, but an earlier onset may be confirmed later.
+            if self.first_liftoff_s.is_none_or(|first| e.time_s < first) {
+                self.first_liftoff_s = Some(e.time_s);
+                self.first_liftoff_tyre = Some(e.tyre);
+            }
+            self.liftoff_events.push(*e);
+        }
+        if let (Some(r), false) = (rollover, self.rollover) {
+            self.rollover = true;
+            self.rollover_time_s = Some(r.time_s);
+            self.rollover_cause = Some(r.cause.code());
+        }
+        for (id, c) in CylinderId::ALL.into_iter().zip(&m.cylinders) {
+            track_max(c.force_n.abs(), &mut self.max_cylinder_force_n);
+            let count = self.saturation_counts.get_mut(id);
+            count.force += u64::from(c.saturation.force);
+            count.speed += u64::from(c.saturation.speed);
+            count.stroke += u64::from(c.saturation.stroke);
+        }
+        self.steps += 1;
+        self.unloaded_steps += u64::from(m.unloaded.iter().any(|&u| u));
+        self.wheel_unloaded_fraction = Some(self.unloaded_steps as f64 / self.steps as f64);
+    }
+
+    /// The run finished: status `completed`, no failure.
+    pub fn complete(&mut self) {
+        self.status = Status::Completed;
+        self.failure = None;
+    }
+
+    /// The run failed with `message`.
+    pub fn fail(&mut self, message: impl Into<String>) {
+        self.status = Status::Failed;
+        self.failure = Some(message.into());
+    }
+}
