@@ -17,4 +17,5 @@
 
 pub mod hydraulics;
 pub mod metrics;
+pub mod record;
 pub mod scenario;

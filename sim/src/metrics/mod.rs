@@ -329,4 +329,4 @@ impl MetricsState {
 }
 
 #[cfg(test)]
-mod tests;
+pub(crate) mod tests;

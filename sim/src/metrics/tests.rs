@@ -10,7 +10,7 @@ const A: f64 = 0.513;
 const L: f64 = 0.8;
 const H: f64 = 0.6;
 
-fn config() -> MetricsConfig {
+pub(crate) fn config() -> MetricsConfig {
     let chassis = Chassis::default_asset().expect("the shipped chassis is valid");
     let c = MetricsConfig::new(&chassis, &Rollover::default());
     assert_eq!(c.tilt_axis(Side::Right).map(|t| t.number), [2, 6]);
@@ -24,7 +24,7 @@ fn box_contacts() -> [Point3<f64>; 6] {
 
 /// The box standing on a plane tilted by `slope_rad` about x, rising to the left, every group
 /// accelerating at `accel` (world), loads `load_n`.
-fn box_sample(slope_rad: f64, accel: Vector3<f64>, load_n: [f64; 6]) -> Sample {
+pub(crate) fn box_sample(slope_rad: f64, accel: Vector3<f64>, load_n: [f64; 6]) -> Sample {
     let world_from_ground = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), slope_rad);
     let to_world = |p: Point3<f64>| world_from_ground * p;
     let contacts = box_contacts().map(to_world);
@@ -64,7 +64,7 @@ fn box_sample(slope_rad: f64, accel: Vector3<f64>, load_n: [f64; 6]) -> Sample {
     }
 }
 
-const EVEN: [f64; 6] = [1570.0; 6];
+pub(crate) const EVEN: [f64; 6] = [1570.0; 6];
 
 #[test]
 fn index_on_a_30_degree_slope_is_tan_of_the_difference() {

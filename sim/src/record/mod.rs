@@ -1,0 +1,56 @@
+//! The recorder: the time series (`timeseries.csv`) and the run summary (`summary.json`).
+//!
+//! [`TimeseriesWriter`] appends one row per logged step straight to its file and flushes every
+//! few rows and on drop or [`TimeseriesWriter::finish`], so a run that fails part way keeps the
+//! rows it logged. Every value it writes goes into a [`crate::metrics::ResultHasher`], so the
+//! hash covers exactly the logged numbers. [`write_summary`] replaces `summary.json` atomically
+//! (a temporary file in the same directory, then a rename). Neither touches any other file.
+//!
+//! ```no_run
+//! # fn run(rows: &[sim::metrics::Metrics], summary: &mut sim::metrics::Summary)
+//! #     -> Result<(), sim::record::RecordError> {
+//! use sim::record::{TimeseriesWriter, write_summary, SUMMARY_FILE, TIMESERIES_FILE};
+//! let dir = std::path::Path::new("out");
+//! let mut log = TimeseriesWriter::create(&dir.join(TIMESERIES_FILE), &["ctrl_u"])?;
+//! for m in rows {
+//!     log.write(m, &[0.0])?;
+//! }
+//! let hash = log.finish()?;
+//! summary.result_hash = Some(hash.hex());
+//! write_summary(&dir.join(SUMMARY_FILE), summary)?;
+//! # Ok(()) }
+//! ```
+
+mod columns;
+mod summary_file;
+mod timeseries;
+
+#[cfg(test)]
+mod tests;
+
+pub use columns::{SAT_FORCE, SAT_SPEED, SAT_STROKE, metric_columns, metric_values};
+pub use summary_file::{SUMMARY_FILE, write_json_atomically, write_summary};
+pub use timeseries::{DEFAULT_FLUSH_EVERY_ROWS, TIMESERIES_FILE, TimeseriesWriter};
+
+use std::path::PathBuf;
+
+/// What can go wrong while recording.
+#[derive(Debug, thiserror::Error)]
+pub enum RecordError {
+    #[error("{}: {source}", path.display())]
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{}: {source}", path.display())]
+    Csv { path: PathBuf, source: csv::Error },
+    #[error("{}: {source}", path.display())]
+    Json {
+        path: PathBuf,
+        source: serde_json::Error,
+    },
+    #[error("extra time-series columns: {}", problems.join("; "))]
+    ExtraColumns { problems: Vec<String> },
+    #[error("{expected} extra column values expected, {got} given")]
+    ExtraValues { expected: usize, got: usize },
+}
