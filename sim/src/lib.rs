@@ -16,5 +16,7 @@
 //! ```
 
 pub mod hydraulics;
+pub mod metrics;
+pub mod record;
 pub mod scenario;
 pub mod vehicle;
