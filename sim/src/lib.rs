@@ -6,7 +6,9 @@
 //! - [`scenario`]: the strict TOML scenario format (layered defaults, file and `--set`
 //!   overrides), its validation and the manoeuvre profiles the step loop follows;
 //! - [`hydraulics`]: the cylinder model of the actuator stage (servo, valve lag, flow, force and
-//!   stroke limits).
+//!   stroke limits);
+//! - [`terrain`]: the slope plane or heightfield, its height and frame queries, the height-file
+//!   format and the seeded roughness generator (and, with a rapier world, [`terrain::insert_ground`]).
 //!
 //! ```
 //! let scenario = sim::scenario::Scenario::default_embedded();
@@ -17,3 +19,4 @@
 
 pub mod hydraulics;
 pub mod scenario;
+pub mod terrain;
