@@ -449,6 +449,27 @@ fn from_section_builds_each_kind() {
     assert!(worst < 1e-6, "{worst}");
 }
 
+/// The snippet in scenarios/README.md, as a scenario in scenarios/examples/ would hold it.
+#[test]
+fn readme_example_scenario_loads_the_example_file() {
+    let text = r#"
+        name = "readme heightfield example"
+        [terrain]
+        type = "heightfield"
+        size_m = [10.0, 6.0]
+        cells = [41, 25]
+        source = { file = "../../assets/terrain/rough_example.txt" }
+        [manoeuvre]
+        type = "park"
+        duration_s = 1.0
+    "#;
+    let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/examples");
+    let s = scenario::Scenario::from_str_with_base(text, "readme.toml", &base, &[])
+        .expect("the README example loads");
+    let t = Terrain::from_section(&s.terrain, s.seed).expect("builds");
+    assert_eq!(t.relief().map(HeightGrid::samples), Some([41, 25]));
+}
+
 #[test]
 fn from_section_rejects_a_file_that_disagrees_with_the_scenario() {
     let mut section = heightfield_section(HeightfieldSource::File(example_path()));
