@@ -13,6 +13,8 @@ pub struct HeightGrid {
     samples: [usize; 2],
     size_m: [f64; 2],
     heights: Vec<f64>,
+    /// Lowest and highest height, kept with the heights: the vertical query needs them each call.
+    range: (f64, f64),
 }
 
 impl HeightGrid {
@@ -41,10 +43,16 @@ impl HeightGrid {
                 n % samples[0]
             )));
         }
+        let range = heights
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &h| {
+                (lo.min(h), hi.max(h))
+            });
         Ok(Self {
             samples,
             size_m,
             heights,
+            range,
         })
     }
 
@@ -78,11 +86,7 @@ impl HeightGrid {
 
     /// Lowest and highest sample.
     pub fn min_max(&self) -> (f64, f64) {
-        self.heights
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &h| {
-                (lo.min(h), hi.max(h))
-            })
+        self.range
     }
 
     /// Whether slope-frame `(x, y)` lies over the grid (edges included).
@@ -135,6 +139,7 @@ impl HeightGrid {
         for h in &mut self.heights {
             *h += offset;
         }
+        self.range = (self.range.0 + offset, self.range.1 + offset);
         self
     }
 }
