@@ -6,7 +6,16 @@
 //! - [`scenario`]: the strict TOML scenario format (layered defaults, file and `--set`
 //!   overrides), its validation and the manoeuvre profiles the step loop follows;
 //! - [`hydraulics`]: the cylinder model of the actuator stage (servo, valve lag, flow, force and
-//!   stroke limits).
+//!   stroke limits);
+//! - [`terrain`]: the slope plane or heightfield, its height and frame queries, the height-file
+//!   format and the seeded roughness generator (and, with a rapier world, [`terrain::insert_ground`]);
+//! - [`metrics`]: the per-step stability measures, lift-off and rollover detection and the run
+//!   summary, from plain sampled data;
+//! - [`record`]: the time-series CSV (units in the header, every value hashed) and the atomic
+//!   `summary.json`.
+//!
+//! [`vehicle`] is the Rapier model of the machine: bodies placed by the kinematics, the joints,
+//! and reading joint angles and wheel loads back.
 //!
 //! ```
 //! let scenario = sim::scenario::Scenario::default_embedded();
@@ -19,4 +28,5 @@ pub mod hydraulics;
 pub mod metrics;
 pub mod record;
 pub mod scenario;
+pub mod terrain;
 pub mod vehicle;

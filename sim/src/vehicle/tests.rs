@@ -2,7 +2,7 @@
 
 use super::{ContactModel, build_vehicle, sense};
 use chassis_model::{BodyId, Chassis, Kinematics, Pose, Tyre};
-use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Translation3};
 use rapier3d::prelude::*;
 
 const G: f64 = 9.81;
@@ -23,15 +23,11 @@ fn park(slope_deg: f64, pose: impl FnOnce(&mut Pose)) -> Parked {
     world.integration_parameters.dt = 1.0 / 400.0;
     world.integration_parameters.num_solver_iterations = 8;
     world.integration_parameters.warmstart_joints = true;
-    let tilt = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), slope_deg.to_radians());
-    let normal = tilt * Vector3::z();
-    let ground = ColliderBuilder::cuboid(200.0, 200.0, 1.0)
-        .position(super::convert::pose(&Isometry3::from_parts(
-            Translation3::from(-normal),
-            tilt,
-        )))
-        .friction(0.8);
-    world.colliders.insert(ground);
+    let terrain = crate::terrain::Terrain::plane(slope_deg, crate::scenario::UphillSide::Left, 0.8)
+        .expect("a valid plane");
+    crate::terrain::insert_ground(&terrain, &mut world.bodies, &mut world.colliders);
+    let tilt = terrain.ground_frame();
+    let normal = terrain.normal();
     let config = Kinematics::new(&chassis).configuration(&p);
     let lowest = config
         .wheel_centres
