@@ -11,10 +11,24 @@ pub const DEFAULT_CHASSIS_TOML: &str = include_str!("../../assets/chassis/forest
 /// The name the embedded description reports errors under.
 pub const DEFAULT_CHASSIS_NAME: &str = "assets/chassis/forest_6wl.toml";
 
-/// Left or right side of the machine (vehicle frame: y left).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+/// Left or right side of the machine (vehicle frame: y left). Serialised as `"left"` /
+/// `"right"`; the default is the left.
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Hash,
+    PartialOrd,
+    Ord,
+    Default,
+    serde::Serialize,
+    serde::Deserialize,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum Side {
+    #[default]
     Left,
     Right,
 }
@@ -53,17 +67,27 @@ pub enum FrameId {
     Rear,
 }
 
-/// The three kinds of leg swing, each with its own cylinder.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
+/// The three kinds of leg swing, each with its own left/right pair of cylinders. Serialised as
+/// `"rear"`, `"front"`, `"bogie"` (the cylinder groups of controller configurations).
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum LegKind {
     Rear,
+    /// Front upper legs.
     Front,
+    /// The "人"-shaped bogie legs hinged at the tips of the front upper legs.
     Bogie,
 }
 
+impl LegKind {
+    /// Model order: rear, front, bogie.
+    pub const ALL: [LegKind; 3] = [LegKind::Rear, LegKind::Front, LegKind::Bogie];
+}
+
 /// One of the six cylinders (and leg swings), in model order.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct CylinderId {
     pub kind: LegKind,
     pub side: Side,
@@ -94,6 +118,7 @@ impl CylinderId {
         k + usize::from(self.side == Side::Right)
     }
 
+    /// `rear_left`, `front_right`, ...: the name used in logs and files.
     pub fn name(self) -> &'static str {
         [
             "rear_left",
@@ -103,6 +128,11 @@ impl CylinderId {
             "bogie_left",
             "bogie_right",
         ][self.index()]
+    }
+
+    /// The cylinder [`CylinderId::name`] gives `name`, if any.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|c| c.name() == name)
     }
 
     pub fn frame(self) -> FrameId {
@@ -378,4 +408,37 @@ pub(crate) fn bogie_mechanism(d: &ChassisDescription) -> SwingMechanism {
     let b = &d.bogie;
     let pivot = Vector2::new(d.front_leg.length_m, 0.0);
     mechanism(pivot, &b.cylinder, -1.0, b.swing_min_deg, b.swing_max_deg)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cylinder_order_names_and_kinds() {
+        for (i, c) in CylinderId::ALL.into_iter().enumerate() {
+            assert_eq!(c.index(), i);
+            assert_eq!(CylinderId::from_name(c.name()), Some(c));
+            assert_eq!(CylinderId::new(c.kind, c.side), c);
+            assert_eq!(c.kind, LegKind::ALL[i / 2]);
+        }
+        assert_eq!(CylinderId::from_name("middle_left"), None);
+        // Ordering follows model order, as the index does.
+        assert!(CylinderId::ALL.windows(2).all(|w| w[0] < w[1]));
+        assert_eq!(Side::default(), Side::Left);
+    }
+
+    #[test]
+    fn serde_names_are_snake_case() {
+        #[derive(serde::Deserialize)]
+        struct Names {
+            kinds: Vec<LegKind>,
+            side: Side,
+        }
+        let n: Names = toml::from_str("kinds = [\"rear\", \"front\", \"bogie\"]\nside = \"right\"")
+            .expect("snake_case names");
+        assert_eq!(n.kinds, LegKind::ALL.to_vec());
+        assert_eq!(n.side, Side::Right);
+        assert!(toml::from_str::<Names>("kinds = [\"Rear\"]\nside = \"left\"").is_err());
+    }
 }

@@ -1,116 +1,13 @@
 //! The controller boundary: what a controller observes and what it commands. Plain data with
 //! units in the field names; nothing from the physics engine or the viewer crosses it.
 
-use serde::{Deserialize, Serialize};
+/// The cylinders, their left/right pairs and the sides, shared with the chassis model:
+/// per-cylinder arrays are in [`CylinderId::ALL`] order (`rear_left` .. `bogie_right`), and a
+/// [`LegKind`] names the left/right pair of cylinders a controller may act on.
+pub use chassis_model::{CylinderId, LegKind, Side};
 
 /// The chassis has six leg-swing cylinders.
 pub const NUM_CYLINDERS: usize = 6;
-
-/// The six cylinders, in the fixed order used by every per-cylinder array.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum CylinderId {
-    RearLeft,
-    RearRight,
-    /// Front upper legs.
-    FrontLeft,
-    FrontRight,
-    /// The "人"-shaped bogie legs hinged at the tips of the front upper legs.
-    BogieLeft,
-    BogieRight,
-}
-
-impl CylinderId {
-    pub const ALL: [CylinderId; NUM_CYLINDERS] = [
-        CylinderId::RearLeft,
-        CylinderId::RearRight,
-        CylinderId::FrontLeft,
-        CylinderId::FrontRight,
-        CylinderId::BogieLeft,
-        CylinderId::BogieRight,
-    ];
-
-    /// Position in per-cylinder arrays.
-    pub const fn index(self) -> usize {
-        self as usize
-    }
-
-    pub const fn side(self) -> Side {
-        match self {
-            CylinderId::RearLeft | CylinderId::FrontLeft | CylinderId::BogieLeft => Side::Left,
-            _ => Side::Right,
-        }
-    }
-
-    pub const fn group(self) -> CylinderGroup {
-        match self {
-            CylinderId::RearLeft | CylinderId::RearRight => CylinderGroup::Rear,
-            CylinderId::FrontLeft | CylinderId::FrontRight => CylinderGroup::Front,
-            CylinderId::BogieLeft | CylinderId::BogieRight => CylinderGroup::Bogie,
-        }
-    }
-
-    /// `rear_left`, `front_right`, ...: the name used in logs and files.
-    pub const fn name(self) -> &'static str {
-        match self {
-            CylinderId::RearLeft => "rear_left",
-            CylinderId::RearRight => "rear_right",
-            CylinderId::FrontLeft => "front_left",
-            CylinderId::FrontRight => "front_right",
-            CylinderId::BogieLeft => "bogie_left",
-            CylinderId::BogieRight => "bogie_right",
-        }
-    }
-
-    pub fn from_name(name: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|c| c.name() == name)
-    }
-}
-
-/// Left or right in the vehicle frame (x forward, y left, z up).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Side {
-    #[default]
-    Left,
-    Right,
-}
-
-impl Side {
-    pub const fn opposite(self) -> Side {
-        match self {
-            Side::Left => Side::Right,
-            Side::Right => Side::Left,
-        }
-    }
-}
-
-/// A left/right pair of cylinders that a controller may act on.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum CylinderGroup {
-    Rear,
-    Front,
-    Bogie,
-}
-
-impl CylinderGroup {
-    pub const ALL: [CylinderGroup; 3] = [
-        CylinderGroup::Rear,
-        CylinderGroup::Front,
-        CylinderGroup::Bogie,
-    ];
-
-    pub const fn cylinder(self, side: Side) -> CylinderId {
-        match (self, side) {
-            (CylinderGroup::Rear, Side::Left) => CylinderId::RearLeft,
-            (CylinderGroup::Rear, Side::Right) => CylinderId::RearRight,
-            (CylinderGroup::Front, Side::Left) => CylinderId::FrontLeft,
-            (CylinderGroup::Front, Side::Right) => CylinderId::FrontRight,
-            (CylinderGroup::Bogie, Side::Left) => CylinderId::BogieLeft,
-            (CylinderGroup::Bogie, Side::Right) => CylinderId::BogieRight,
-        }
-    }
-}
 
 /// Attitude of one frame relative to gravity. Roll is about the frame's forward axis, positive
 /// when the left side is up (right-handed, x forward, y left, z up); pitch is about the lateral
@@ -226,13 +123,16 @@ impl Command {
 
     /// Applies a differential rate `u` (m/s) to the groups: the downhill cylinder of each group
     /// extends at `u`, the uphill one retracts at `u`. Positive `u` raises the downhill side.
-    pub fn set_differential_rate(&mut self, groups: &[CylinderGroup], uphill: Side, u_m_s: f64) {
+    pub fn set_differential_rate(&mut self, groups: &[LegKind], uphill: Side, u_m_s: f64) {
         for &g in groups {
             self.set(
-                g.cylinder(uphill.opposite()),
+                CylinderId::new(g, uphill.opposite()),
                 CylinderCommand::Rate { m_s: u_m_s },
             );
-            self.set(g.cylinder(uphill), CylinderCommand::Rate { m_s: -u_m_s });
+            self.set(
+                CylinderId::new(g, uphill),
+                CylinderCommand::Rate { m_s: -u_m_s },
+            );
         }
     }
 
@@ -241,7 +141,7 @@ impl Command {
     /// clipped to its stroke limits.
     pub fn set_differential_length(
         &mut self,
-        groups: &[CylinderGroup],
+        groups: &[LegKind],
         obs: &Observation,
         neutral_m: &[f64; NUM_CYLINDERS],
         u_m: f64,
@@ -249,8 +149,8 @@ impl Command {
         let uphill = obs.uphill_side;
         for &g in groups {
             for (id, offset) in [
-                (g.cylinder(uphill.opposite()), u_m),
-                (g.cylinder(uphill), -u_m),
+                (CylinderId::new(g, uphill.opposite()), u_m),
+                (CylinderId::new(g, uphill), -u_m),
             ] {
                 let i = id.index();
                 let (lo, hi) = (obs.cylinder_min_length_m[i], obs.cylinder_max_length_m[i]);
@@ -272,33 +172,32 @@ mod tests {
         for (i, c) in CylinderId::ALL.into_iter().enumerate() {
             assert_eq!(c.index(), i);
             assert_eq!(CylinderId::from_name(c.name()), Some(c));
-            assert_eq!(c.group().cylinder(c.side()), c);
+            assert_eq!(CylinderId::new(c.kind, c.side), c);
         }
-        assert_eq!(CylinderId::BogieRight.side(), Side::Right);
-        assert_eq!(CylinderId::FrontLeft.group(), CylinderGroup::Front);
+        assert_eq!(CylinderId::ALL[5].side, Side::Right);
+        assert_eq!(CylinderId::ALL[2].kind, LegKind::Front);
     }
 
     #[test]
     fn positive_differential_raises_the_downhill_side() {
         let mut cmd = Command::hold();
-        cmd.set_differential_rate(
-            &[CylinderGroup::Rear, CylinderGroup::Bogie],
-            Side::Left,
-            0.05,
-        );
+        cmd.set_differential_rate(&[LegKind::Rear, LegKind::Bogie], Side::Left, 0.05);
         assert_eq!(
-            cmd.cylinder(CylinderId::RearRight),
+            cmd.cylinder(CylinderId::new(LegKind::Rear, Side::Right)),
             CylinderCommand::Rate { m_s: 0.05 }
         );
         assert_eq!(
-            cmd.cylinder(CylinderId::RearLeft),
+            cmd.cylinder(CylinderId::new(LegKind::Rear, Side::Left)),
             CylinderCommand::Rate { m_s: -0.05 }
         );
         assert_eq!(
-            cmd.cylinder(CylinderId::BogieRight),
+            cmd.cylinder(CylinderId::new(LegKind::Bogie, Side::Right)),
             CylinderCommand::Rate { m_s: 0.05 }
         );
-        assert_eq!(cmd.cylinder(CylinderId::FrontLeft), CylinderCommand::Hold);
+        assert_eq!(
+            cmd.cylinder(CylinderId::new(LegKind::Front, Side::Left)),
+            CylinderCommand::Hold
+        );
     }
 
     #[test]
@@ -310,14 +209,14 @@ mod tests {
             ..Observation::default()
         };
         let mut cmd = Command::hold();
-        cmd.set_differential_length(&[CylinderGroup::Front], &obs, &[0.6; 6], 0.08);
+        cmd.set_differential_length(&[LegKind::Front], &obs, &[0.6; 6], 0.08);
         // Downhill is the left: it extends, clipped at the 0.65 m stroke end.
         assert_eq!(
-            cmd.cylinder(CylinderId::FrontLeft),
+            cmd.cylinder(CylinderId::new(LegKind::Front, Side::Left)),
             CylinderCommand::Length { target_m: 0.65 }
         );
         assert_eq!(
-            cmd.cylinder(CylinderId::FrontRight),
+            cmd.cylinder(CylinderId::new(LegKind::Front, Side::Right)),
             CylinderCommand::Length { target_m: 0.55 }
         );
     }

@@ -160,7 +160,7 @@ mod tests {
     #![allow(clippy::unwrap_used)]
 
     use super::*;
-    use crate::boundary::{CylinderGroup, Observation};
+    use crate::boundary::{LegKind, Observation};
     use crate::pid::OutputMode;
     use crate::signal::Measurement;
 
@@ -196,7 +196,7 @@ mod tests {
         };
         assert_eq!(p.kp, 2.0);
         assert_eq!(p.output, OutputMode::LengthM);
-        assert_eq!(p.groups, vec![CylinderGroup::Rear]);
+        assert_eq!(p.groups, vec![LegKind::Rear]);
         assert_eq!(p.ki, PidConfig::default().ki);
         let fuzzy = parse(
             "[controller]\ntype = \"fuzzy\"\nrule_base = \"a.fis\"\nmeasurement = \"roll_front\"\n\
@@ -270,13 +270,13 @@ mod tests {
                 crate::FuzzyOutput {
                     output: "a".into(),
                     drive: crate::Drive::Cylinders,
-                    groups: Some(vec![CylinderGroup::Rear]),
+                    groups: Some(vec![LegKind::Rear]),
                     gain_m_s: 1.0,
                 },
                 crate::FuzzyOutput {
                     output: "b".into(),
                     drive: crate::Drive::Cylinders,
-                    groups: Some(vec![CylinderGroup::Rear]),
+                    groups: Some(vec![LegKind::Rear]),
                     gain_m_s: f64::INFINITY,
                 },
             ],

@@ -3,7 +3,7 @@
 //! speed limit).
 
 use crate::Controller;
-use crate::boundary::{Command, CylinderGroup, Observation};
+use crate::boundary::{Command, LegKind, Observation};
 use crate::config::{ControllerError, Problem};
 use crate::fuzzy::Fis;
 use crate::signal::Measurement;
@@ -58,15 +58,13 @@ pub struct FuzzyOutput {
     pub drive: Drive,
     /// For `drive = "cylinders"`; all three groups when left out.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub groups: Option<Vec<CylinderGroup>>,
+    pub groups: Option<Vec<LegKind>>,
     pub gain_m_s: f64,
 }
 
 impl FuzzyOutput {
-    pub fn groups(&self) -> Vec<CylinderGroup> {
-        self.groups
-            .clone()
-            .unwrap_or_else(|| CylinderGroup::ALL.to_vec())
+    pub fn groups(&self) -> Vec<LegKind> {
+        self.groups.clone().unwrap_or_else(|| LegKind::ALL.to_vec())
     }
 }
 
@@ -158,7 +156,7 @@ impl FuzzyConfig {
                 "at least one output is needed".into(),
             );
         }
-        let mut driven: Vec<CylinderGroup> = Vec::new();
+        let mut driven: Vec<LegKind> = Vec::new();
         let mut speed_outputs = 0;
         for (i, o) in self.outputs.iter().enumerate() {
             let key = format!("{prefix}.outputs[{i}]");
@@ -394,7 +392,7 @@ mod tests {
     #![allow(clippy::unwrap_used)]
 
     use super::*;
-    use crate::boundary::{CylinderCommand, CylinderId, Side};
+    use crate::boundary::{CylinderCommand, CylinderId, LegKind, Side};
 
     fn asset(name: &str) -> Fis {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -436,15 +434,18 @@ mod tests {
         // Index 0.2, target 0.5: e = 0.3, ke e = 1.8 (between PS and PM), ec = 0 on the first
         // tick. The table's ZO column gives PS/PM: u > 0, so the downhill (right) side rises.
         let cmd = c.update(&observation(0.2, Side::Left));
-        assert!(rate(&cmd, CylinderId::RearRight) > 0.0);
+        assert!(rate(&cmd, CylinderId::new(LegKind::Rear, Side::Right)) > 0.0);
         assert_eq!(
-            rate(&cmd, CylinderId::RearLeft),
-            -rate(&cmd, CylinderId::RearRight)
+            rate(&cmd, CylinderId::new(LegKind::Rear, Side::Left)),
+            -rate(&cmd, CylinderId::new(LegKind::Rear, Side::Right))
         );
-        assert!(rate(&cmd, CylinderId::BogieRight) > 0.0);
+        assert!(rate(&cmd, CylinderId::new(LegKind::Bogie, Side::Right)) > 0.0);
         // The command is gain * the rule base's own output for the same inputs.
         let u = c.fis().eval(&[1.8, 0.0]).unwrap()[0];
-        assert!((rate(&cmd, CylinderId::FrontRight) - u * 0.1 / 3.0).abs() < 1e-15);
+        assert!(
+            (rate(&cmd, CylinderId::new(LegKind::Front, Side::Right)) - u * 0.1 / 3.0).abs()
+                < 1e-15
+        );
         assert_eq!(c.signal_values()[..2], [6.0 * 0.3, 0.0]);
     }
 
@@ -453,7 +454,7 @@ mod tests {
         let mut c = e_ec_controller();
         let cmd = c.update(&observation(0.5, Side::Right));
         // e = ec = 0: ZO/ZO -> ZO, symmetric about 0.
-        assert!(rate(&cmd, CylinderId::FrontLeft).abs() < 1e-12);
+        assert!(rate(&cmd, CylinderId::new(LegKind::Front, Side::Left)).abs() < 1e-12);
     }
 
     #[test]
@@ -480,19 +481,19 @@ mod tests {
                 FuzzyOutput {
                     output: "FIRST".into(),
                     drive: Drive::Cylinders,
-                    groups: Some(vec![CylinderGroup::Front]),
+                    groups: Some(vec![LegKind::Front]),
                     gain_m_s: 0.1,
                 },
                 FuzzyOutput {
                     output: "SECOND".into(),
                     drive: Drive::Cylinders,
-                    groups: Some(vec![CylinderGroup::Bogie]),
+                    groups: Some(vec![LegKind::Bogie]),
                     gain_m_s: 0.1,
                 },
                 FuzzyOutput {
                     output: "END".into(),
                     drive: Drive::Cylinders,
-                    groups: Some(vec![CylinderGroup::Rear]),
+                    groups: Some(vec![LegKind::Rear]),
                     gain_m_s: 0.1,
                 },
                 FuzzyOutput {
@@ -509,8 +510,12 @@ mod tests {
         let cmd = c.update(&observation(-0.2, Side::Left));
         let y = c.fis().eval(&[-0.2]).unwrap();
         assert!(y[1] > 0.0 && y[2] > 0.0 && y[3] > y[2]);
-        assert!((rate(&cmd, CylinderId::RearRight) - 0.1 * y[3]).abs() < 1e-15);
-        assert!((rate(&cmd, CylinderId::BogieRight) - 0.1 * y[2]).abs() < 1e-15);
+        assert!(
+            (rate(&cmd, CylinderId::new(LegKind::Rear, Side::Right)) - 0.1 * y[3]).abs() < 1e-15
+        );
+        assert!(
+            (rate(&cmd, CylinderId::new(LegKind::Bogie, Side::Right)) - 0.1 * y[2]).abs() < 1e-15
+        );
         // SPEED is M, symmetric about 0: the adjustment rounds to +-1e-17, no real slowdown.
         assert!(cmd.speed_limit_m_s.is_none_or(|v| (v - 9.0).abs() < 1e-12));
         // Index 1.0 is L7: SPEED NB asks to slow down by 2 m/s * |centroid of NB|.

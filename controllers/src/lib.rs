@@ -16,9 +16,9 @@
 //!   `e = target - index` for a stability index, `e = lean - target` for a frame's roll toward
 //!   the downhill side (see [`Measurement`]).
 //! - A positive differential output `u` raises the downhill side: in every driven
-//!   [`CylinderGroup`] the downhill-side cylinder gets `+u` (a rate in m/s, or a length offset
-//!   in m) and the uphill-side cylinder `-u`. Extending a cylinder raises its side of the frame
-//!   (it increases the leg's swing angle).
+//!   left/right cylinder pair (a [`LegKind`]) the downhill-side cylinder gets `+u` (a rate in
+//!   m/s, or a length offset in m) and the uphill-side cylinder `-u`. Extending a cylinder
+//!   raises its side of the frame (it increases the leg's swing angle).
 //! - Roll is right-handed about the frame's forward axis (vehicle frame x forward, y left,
 //!   z up): positive roll lifts the left side.
 //!
@@ -28,7 +28,9 @@
 //! # Example
 //!
 //! ```
-//! use controllers::{Controller, ControllerConfig, CylinderCommand, CylinderId, Observation, Side};
+//! use controllers::{
+//!     Controller, ControllerConfig, CylinderCommand, CylinderId, LegKind, Observation, Side,
+//! };
 //! use std::path::Path;
 //!
 //! // A PID on the whole machine's index with its defaults (target 0.5).
@@ -39,7 +41,8 @@
 //! // Standing on a slope, uphill on the left, less stable than wanted.
 //! let obs = Observation { dt_s: 0.01, index_whole: 0.3, uphill_side: Side::Left, ..Default::default() };
 //! let command = controller.update(&obs);
-//! let CylinderCommand::Rate { m_s } = command.cylinder(CylinderId::RearRight) else { panic!() };
+//! let rear_right = CylinderId::new(LegKind::Rear, Side::Right);
+//! let CylinderCommand::Rate { m_s } = command.cylinder(rear_right) else { panic!() };
 //! assert!(m_s > 0.0); // the downhill (right) side rises
 //!
 //! // The fuzzy engine on its own: a rule base evaluates like MATLAB's evalfis.
@@ -74,8 +77,8 @@ pub mod pid;
 mod signal;
 
 pub use boundary::{
-    Command, CylinderCommand, CylinderGroup, CylinderId, FrameState, NUM_CYLINDERS, Observation,
-    Side, WHEEL_NAMES,
+    Command, CylinderCommand, CylinderId, FrameState, LegKind, NUM_CYLINDERS, Observation, Side,
+    WHEEL_NAMES,
 };
 pub use config::{ControllerConfig, ControllerError, Problem};
 pub use fuzzy::{Fis, FisError};

@@ -12,7 +12,7 @@
 //!   `rate_limit_per_s * dt`.
 
 use crate::Controller;
-use crate::boundary::{Command, CylinderGroup, NUM_CYLINDERS, Observation};
+use crate::boundary::{Command, LegKind, NUM_CYLINDERS, Observation};
 use crate::signal::Measurement;
 use serde::{Deserialize, Serialize};
 
@@ -164,7 +164,7 @@ pub struct PidConfig {
     pub rate_limit_per_s: f64,
     pub output: OutputMode,
     /// The cylinder pairs the output drives.
-    pub groups: Vec<CylinderGroup>,
+    pub groups: Vec<LegKind>,
 }
 
 impl Default for PidConfig {
@@ -183,7 +183,7 @@ impl Default for PidConfig {
             output_max: 0.1,
             rate_limit_per_s: 1.0,
             output: OutputMode::RateMS,
-            groups: CylinderGroup::ALL.to_vec(),
+            groups: LegKind::ALL.to_vec(),
         }
     }
 }

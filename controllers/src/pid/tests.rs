@@ -1,7 +1,7 @@
 #![allow(clippy::unwrap_used)]
 
 use super::*;
-use crate::boundary::{CylinderCommand, CylinderId, Side};
+use crate::boundary::{CylinderCommand, CylinderId, LegKind, Side};
 
 fn unlimited(kp: f64, ki: f64, kd: f64) -> PidGains {
     PidGains {
@@ -204,19 +204,22 @@ fn static_tilt_below_target_with_uphill_left_extends_the_right_cylinders() {
     // side must rise: right cylinders extend, left ones retract, by the same rate.
     let mut c = PidController::new(PidConfig::default());
     let cmd = c.update(&tilted(0.2, Side::Left));
-    for g in CylinderGroup::ALL {
-        let right = rate(&cmd, g.cylinder(Side::Right));
-        let left = rate(&cmd, g.cylinder(Side::Left));
+    for g in LegKind::ALL {
+        let right = rate(&cmd, CylinderId::new(g, Side::Right));
+        let left = rate(&cmd, CylinderId::new(g, Side::Left));
         assert!(right > 0.0, "{g:?} right: {right}");
         assert_eq!(left, -right);
     }
     // First tick: P + one integral step, limited by the rate limit 1.0/s * 0.01 s = 0.01 m/s.
-    assert_eq!(rate(&cmd, CylinderId::RearRight), 0.01);
+    assert_eq!(
+        rate(&cmd, CylinderId::new(LegKind::Rear, Side::Right)),
+        0.01
+    );
     // The mirror case: uphill on the right raises the left side.
     let mut c = PidController::new(PidConfig::default());
     let cmd = c.update(&tilted(0.2, Side::Right));
-    assert!(rate(&cmd, CylinderId::FrontLeft) > 0.0);
-    assert!(rate(&cmd, CylinderId::FrontRight) < 0.0);
+    assert!(rate(&cmd, CylinderId::new(LegKind::Front, Side::Left)) > 0.0);
+    assert!(rate(&cmd, CylinderId::new(LegKind::Front, Side::Right)) < 0.0);
 }
 
 #[test]
@@ -224,7 +227,7 @@ fn roll_error_leaning_downhill_raises_the_downhill_side() {
     let config = PidConfig {
         measurement: Measurement::RollRear,
         target: 0.0,
-        groups: vec![CylinderGroup::Rear],
+        groups: vec![LegKind::Rear],
         rate_limit_per_s: f64::INFINITY,
         ..PidConfig::default()
     };
@@ -232,8 +235,11 @@ fn roll_error_leaning_downhill_raises_the_downhill_side() {
     let mut obs = tilted(0.5, Side::Left);
     obs.rear.roll_rad = 0.1; // left up: leaning toward the downhill right
     let cmd = c.update(&obs);
-    assert!(rate(&cmd, CylinderId::RearRight) > 0.0);
-    assert_eq!(cmd.cylinder(CylinderId::FrontRight), CylinderCommand::Hold);
+    assert!(rate(&cmd, CylinderId::new(LegKind::Rear, Side::Right)) > 0.0);
+    assert_eq!(
+        cmd.cylinder(CylinderId::new(LegKind::Front, Side::Right)),
+        CylinderCommand::Hold
+    );
     assert!((c.last_step().error - 0.1).abs() < 1e-15);
 }
 
@@ -247,7 +253,7 @@ fn length_mode_offsets_from_the_lengths_at_the_first_update() {
         output_min: -0.02,
         output_max: 0.02,
         rate_limit_per_s: f64::INFINITY,
-        groups: vec![CylinderGroup::Front],
+        groups: vec![LegKind::Front],
         ..PidConfig::default()
     };
     let mut c = PidController::new(config);
@@ -257,15 +263,15 @@ fn length_mode_offsets_from_the_lengths_at_the_first_update() {
         CylinderCommand::Length { target_m } => target_m,
         other => panic!("{other:?}"),
     };
-    assert!((target(&cmd, CylinderId::FrontRight) - 0.61).abs() < 1e-12);
-    assert!((target(&cmd, CylinderId::FrontLeft) - 0.59).abs() < 1e-12);
+    assert!((target(&cmd, CylinderId::new(LegKind::Front, Side::Right)) - 0.61).abs() < 1e-12);
+    assert!((target(&cmd, CylinderId::new(LegKind::Front, Side::Left)) - 0.59).abs() < 1e-12);
     // The neutral stays where it was captured, even as the cylinders move.
     obs.cylinder_length_m = [0.62; NUM_CYLINDERS];
     let cmd = c.update(&obs);
-    assert!((target(&cmd, CylinderId::FrontRight) - 0.61).abs() < 1e-12);
+    assert!((target(&cmd, CylinderId::new(LegKind::Front, Side::Right)) - 0.61).abs() < 1e-12);
     c.reset();
     let cmd = c.update(&obs);
-    assert!((target(&cmd, CylinderId::FrontRight) - 0.63).abs() < 1e-12);
+    assert!((target(&cmd, CylinderId::new(LegKind::Front, Side::Right)) - 0.63).abs() < 1e-12);
 }
 
 #[test]

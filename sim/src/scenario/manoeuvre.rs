@@ -5,7 +5,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::sections::{Terrain, UphillSide};
+use chassis_model::Side;
+
+use super::sections::Terrain;
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "type", rename_all = "snake_case")]
@@ -157,7 +159,7 @@ impl Manoeuvre {
     /// depends on which side of `terrain` is uphill; its ramp is rate-limited from 0 at
     /// `turn_start_s`.
     pub fn target_articulation_rad(&self, t_s: f64, terrain: &Terrain) -> f64 {
-        let uphill: UphillSide = terrain.uphill_side();
+        let uphill: Side = terrain.uphill_side();
         let deg = match self {
             Self::DriveTurn(m) => {
                 let sign = match m.turn {
@@ -204,7 +206,7 @@ mod tests {
     use super::*;
     use crate::scenario::sections::PlaneTerrain;
 
-    fn plane(slope_deg: f64, uphill_side: UphillSide) -> Terrain {
+    fn plane(slope_deg: f64, uphill_side: Side) -> Terrain {
         Terrain::Plane(PlaneTerrain {
             slope_deg,
             uphill_side,
@@ -240,17 +242,17 @@ mod tests {
             m.target_articulation_rad(t, &plane(30.0, side))
                 .to_degrees()
         };
-        assert_eq!(deg(7.9, UphillSide::Left), 0.0);
-        assert!((deg(9.5, UphillSide::Left) - 15.0).abs() < 1e-9);
-        assert!((deg(20.0, UphillSide::Left) - 30.0).abs() < 1e-9);
+        assert_eq!(deg(7.9, Side::Left), 0.0);
+        assert!((deg(9.5, Side::Left) - 15.0).abs() < 1e-9);
+        assert!((deg(20.0, Side::Left) - 30.0).abs() < 1e-9);
         // Uphill on the right: turning uphill is turning right.
-        assert!((deg(20.0, UphillSide::Right) + 30.0).abs() < 1e-9);
+        assert!((deg(20.0, Side::Right) + 30.0).abs() < 1e-9);
         let Manoeuvre::DriveTurn(mut d) = m else {
             unreachable!()
         };
         d.turn = Turn::Downhill;
         let down = Manoeuvre::DriveTurn(d);
-        assert!(down.target_articulation_rad(20.0, &plane(30.0, UphillSide::Left)) < 0.0);
+        assert!(down.target_articulation_rad(20.0, &plane(30.0, Side::Left)) < 0.0);
     }
 
     #[test]
@@ -261,11 +263,8 @@ mod tests {
             articulation_deg: 0.0,
             settle_s: 2.0,
         });
-        let deg = |t| {
-            m.ground_tilt_rad(t, &plane(30.0, UphillSide::Left))
-                .to_degrees()
-        };
-        assert!((m.duration_s(&plane(30.0, UphillSide::Left)) - 62.0).abs() < 1e-9);
+        let deg = |t| m.ground_tilt_rad(t, &plane(30.0, Side::Left)).to_degrees();
+        assert!((m.duration_s(&plane(30.0, Side::Left)) - 62.0).abs() < 1e-9);
         assert!((deg(1.0) - 30.0).abs() < 1e-9);
         assert!((deg(6.0) - 31.0).abs() < 1e-9);
         assert!((deg(1000.0) - 45.0).abs() < 1e-9);
@@ -284,7 +283,7 @@ mod tests {
         assert_eq!(m.target_speed_m_s(1.0), 0.0);
         assert!((m.target_speed_m_s(12.0) - 0.5).abs() < 1e-12);
         assert_eq!(m.target_speed_m_s(1.0e4), 8.0);
-        let flat = plane(0.0, UphillSide::Left);
+        let flat = plane(0.0, Side::Left);
         assert!((m.duration_s(&flat) - 162.0).abs() < 1e-9);
         assert!((m.target_articulation_rad(0.0, &flat).to_degrees() + 20.0).abs() < 1e-9);
     }

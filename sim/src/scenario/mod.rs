@@ -39,7 +39,7 @@ pub use error::{Problem, ScenarioError};
 pub use manoeuvre::{DriveTurn, Manoeuvre, Park, SteadyCircle, TiltTable, Turn};
 pub use sections::{
     ControllerConfig, HeightfieldSource, HeightfieldTerrain, Output, PlaneTerrain, Rollover,
-    RoughnessGenerator, Terrain, Timing, UphillSide,
+    RoughnessGenerator, Terrain, Timing,
 };
 pub use validate::{
     Limits, MAX_DURATION_S, MAX_HEIGHTFIELD_SAMPLES, MAX_SLOPE_DEG, MAX_SPEED_M_S, MAX_TILT_DEG,

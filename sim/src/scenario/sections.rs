@@ -3,31 +3,11 @@
 
 use std::path::PathBuf;
 
+use chassis_model::Side;
 use serde::{Deserialize, Serialize};
 
-/// Which side of the machine the slope rises on when it drives along the contour (+x).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum UphillSide {
-    /// Uphill toward +y (the machine's left).
-    #[default]
-    Left,
-    /// Uphill toward −y (the machine's right).
-    Right,
-}
-
-impl UphillSide {
-    /// +1 for left (+y), −1 for right.
-    pub fn sign(self) -> f64 {
-        match self {
-            Self::Left => 1.0,
-            Self::Right => -1.0,
-        }
-    }
-}
-
 /// The ground. The contour runs along world x, world z is up; the slope rises toward
-/// `uphill_side` of a machine facing +x.
+/// `uphill_side` of a machine facing +x: `"left"` (+y, the default) or `"right"` (−y).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "type", rename_all = "snake_case")]
 pub enum Terrain {
@@ -58,7 +38,7 @@ impl Terrain {
         }
     }
 
-    pub fn uphill_side(&self) -> UphillSide {
+    pub fn uphill_side(&self) -> Side {
         match self {
             Self::Plane(p) => p.uphill_side,
             Self::Heightfield(h) => h.uphill_side,
@@ -84,7 +64,7 @@ pub struct PlaneTerrain {
     #[serde(default = "default_friction")]
     pub friction: f64,
     #[serde(default)]
-    pub uphill_side: UphillSide,
+    pub uphill_side: Side,
 }
 
 impl Default for PlaneTerrain {
@@ -92,7 +72,7 @@ impl Default for PlaneTerrain {
         Self {
             slope_deg: default_slope_deg(),
             friction: default_friction(),
-            uphill_side: UphillSide::Left,
+            uphill_side: Side::Left,
         }
     }
 }
@@ -105,7 +85,7 @@ pub struct HeightfieldTerrain {
     #[serde(default = "default_friction")]
     pub friction: f64,
     #[serde(default)]
-    pub uphill_side: UphillSide,
+    pub uphill_side: Side,
     /// Where the heights (metres, relative to the inclined plane) come from.
     pub source: HeightfieldSource,
     /// Extent along x (the contour) and y, metres, centred on the start.

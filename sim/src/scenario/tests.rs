@@ -3,6 +3,8 @@
 
 use std::path::{Path, PathBuf};
 
+use chassis_model::Side;
+
 use super::*;
 
 const MINIMAL: &str = "name = \"t\"\n[manoeuvre]\ntype = \"park\"\nduration_s = 3.0\n";
@@ -58,7 +60,7 @@ fn default_embedded_is_the_papers_9ms_case() {
     let s = Scenario::default_embedded();
     assert_eq!(s.chassis, None);
     assert_eq!(s.terrain.slope_deg(), 30.0);
-    assert_eq!(s.terrain.uphill_side(), UphillSide::Left);
+    assert_eq!(s.terrain.uphill_side(), Side::Left);
     let Manoeuvre::DriveTurn(d) = &s.manoeuvre else {
         panic!("not a drive_turn: {:?}", s.manoeuvre)
     };

@@ -10,10 +10,10 @@
 //! surface passes through the world origin, like the plane's.
 //!
 //! ```
-//! use sim::scenario::UphillSide;
+//! use chassis_model::Side;
 //! use sim::terrain::Terrain;
 //!
-//! let t = Terrain::plane(30.0, UphillSide::Left, 0.8)?;
+//! let t = Terrain::plane(30.0, Side::Left, 0.8)?;
 //! let rise = 30f64.to_radians().tan();
 //! assert!((t.height_at(0.0, 1.0) - rise).abs() < 1e-12);
 //! assert!(t.normal().y < 0.0); // the normal leans away from the uphill side
@@ -27,9 +27,10 @@ mod ground;
 #[cfg(test)]
 mod tests;
 
+use chassis_model::Side;
 use nalgebra::{Point3, UnitQuaternion, Vector3};
 
-use crate::scenario::{self, HeightfieldSource, UphillSide};
+use crate::scenario::{self, HeightfieldSource};
 
 pub use file::{parse_height_text, read_height_file, to_height_text};
 pub use generator::generate_roughness;
@@ -63,7 +64,7 @@ pub enum TerrainError {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Terrain {
     slope_rad: f64,
-    uphill_side: UphillSide,
+    uphill_side: Side,
     friction: f64,
     /// Heights along the slope normal, already shifted so the surface passes through the origin.
     relief: Option<HeightGrid>,
@@ -72,11 +73,7 @@ pub struct Terrain {
 
 impl Terrain {
     /// An inclined plane through the origin. `slope_deg` in `0..90`, friction finite and ≥ 0.
-    pub fn plane(
-        slope_deg: f64,
-        uphill_side: UphillSide,
-        friction: f64,
-    ) -> Result<Self, TerrainError> {
+    pub fn plane(slope_deg: f64, uphill_side: Side, friction: f64) -> Result<Self, TerrainError> {
         if !(slope_deg.is_finite() && (0.0..90.0).contains(&slope_deg)) {
             return Err(TerrainError::Invalid(format!(
                 "slope_deg = {slope_deg} must be in 0..90"
@@ -100,7 +97,7 @@ impl Terrain {
     /// All heights are shifted by the same amount so the surface passes through the origin.
     pub fn heightfield(
         slope_deg: f64,
-        uphill_side: UphillSide,
+        uphill_side: Side,
         friction: f64,
         grid: HeightGrid,
     ) -> Result<Self, TerrainError> {
@@ -147,7 +144,7 @@ impl Terrain {
         self.slope_rad
     }
 
-    pub fn uphill_side(&self) -> UphillSide {
+    pub fn uphill_side(&self) -> Side {
         self.uphill_side
     }
 

@@ -8,13 +8,13 @@ use super::generator::SplitMix64;
 use super::*;
 use crate::scenario::{HeightfieldTerrain, PlaneTerrain, RoughnessGenerator};
 
-const SIDES: [UphillSide; 2] = [UphillSide::Left, UphillSide::Right];
+const SIDES: [Side; 2] = [Side::Left, Side::Right];
 
-fn plane(side: UphillSide) -> Terrain {
+fn plane(side: Side) -> Terrain {
     Terrain::plane(30.0, side, 0.8).expect("valid plane")
 }
 
-fn rough(side: UphillSide, seed: u64) -> Terrain {
+fn rough(side: Side, seed: u64) -> Terrain {
     let grid = generate_roughness(seed, 0.08, 1.0, [41, 31], [20.0, 15.0]).expect("valid grid");
     Terrain::heightfield(30.0, side, 0.8, grid).expect("valid heightfield")
 }
@@ -56,9 +56,9 @@ fn plane_normal_and_ground_frame_for_both_sides() {
         assert!((t.tilt_rad() - sign * 30f64.to_radians()).abs() < 1e-15);
     }
     // Left: the ground rises toward +y.
-    let left = plane(UphillSide::Left);
+    let left = plane(Side::Left);
     assert!(left.height_at(0.0, 1.0) > 0.0 && left.height_at(0.0, -1.0) < 0.0);
-    let right = plane(UphillSide::Right);
+    let right = plane(Side::Right);
     assert!(right.height_at(0.0, -1.0) > 0.0 && right.height_at(0.0, 1.0) < 0.0);
 }
 
@@ -66,24 +66,24 @@ fn plane_normal_and_ground_frame_for_both_sides() {
 fn plane_height_is_plus_tan_y_for_left_and_minus_tan_y_for_right() {
     let tan = 30f64.to_radians().tan();
     for (x, y) in points(20, 50.0, 50.0) {
-        let left = plane(UphillSide::Left).height_at(x, y);
-        let right = plane(UphillSide::Right).height_at(x, y);
+        let left = plane(Side::Left).height_at(x, y);
+        let right = plane(Side::Right).height_at(x, y);
         assert!((left - tan * y).abs() < 1e-12, "left at {y}: {left}");
         assert!((right + tan * y).abs() < 1e-12, "right at {y}: {right}");
-        let p = plane(UphillSide::Left).surface_point_below(&Point3::new(x, y, 7.0));
+        let p = plane(Side::Left).surface_point_below(&Point3::new(x, y, 7.0));
         assert_eq!((p.x, p.y), (x, y));
         // The surface point lies on the plane through the origin.
-        assert!(plane(UphillSide::Left).normal().dot(&p.coords).abs() < 1e-12);
+        assert!(plane(Side::Left).normal().dot(&p.coords).abs() < 1e-12);
     }
 }
 
 #[test]
 fn constructors_reject_bad_values() {
     for bad in [f64::NAN, -1.0, 90.0] {
-        assert!(Terrain::plane(bad, UphillSide::Left, 0.8).is_err(), "{bad}");
+        assert!(Terrain::plane(bad, Side::Left, 0.8).is_err(), "{bad}");
     }
-    assert!(Terrain::plane(30.0, UphillSide::Left, f64::INFINITY).is_err());
-    assert!(Terrain::plane(30.0, UphillSide::Left, -0.1).is_err());
+    assert!(Terrain::plane(30.0, Side::Left, f64::INFINITY).is_err());
+    assert!(Terrain::plane(30.0, Side::Left, -0.1).is_err());
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -161,7 +161,7 @@ fn heightfield_surface_passes_through_the_origin() {
 #[test]
 fn heightfield_height_follows_the_relief_along_the_normal() {
     // A point whose slope-frame position is known: p = R·(u, v, r(u, v)).
-    let t = rough(UphillSide::Left, 5);
+    let t = rough(Side::Left, 5);
     let grid = t.relief().expect("heightfield");
     for (u, v) in points(30, 9.0, 7.0) {
         let r = grid.height_at(u, v).expect("inside");
@@ -403,7 +403,7 @@ fn heightfield_section(source: HeightfieldSource) -> scenario::Terrain {
     scenario::Terrain::Heightfield(HeightfieldTerrain {
         slope_deg: 25.0,
         friction: 0.7,
-        uphill_side: UphillSide::Right,
+        uphill_side: Side::Right,
         source,
         size_m: EXAMPLE_SIZE_M,
         cells: EXAMPLE_SAMPLES.map(|n| n as u32),
@@ -414,17 +414,14 @@ fn heightfield_section(source: HeightfieldSource) -> scenario::Terrain {
 fn from_section_builds_each_kind() {
     let p = Terrain::from_section(&scenario::Terrain::Plane(PlaneTerrain::default()), 0)
         .expect("plane");
-    assert_eq!(
-        p,
-        Terrain::plane(30.0, UphillSide::Left, 0.8).expect("plane")
-    );
+    assert_eq!(p, Terrain::plane(30.0, Side::Left, 0.8).expect("plane"));
 
     let file = Terrain::from_section(
         &heightfield_section(HeightfieldSource::File(example_path())),
         0,
     )
     .expect("file");
-    assert_eq!(file.uphill_side(), UphillSide::Right);
+    assert_eq!(file.uphill_side(), Side::Right);
     assert_eq!(file.friction(), 0.7);
     assert!((file.slope_rad() - 25f64.to_radians()).abs() < 1e-15);
 

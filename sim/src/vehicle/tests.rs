@@ -1,7 +1,7 @@
 //! The assembled physics model against the kinematics and against statics.
 
 use super::{ContactModel, build_vehicle, sense};
-use chassis_model::{BodyId, Chassis, Kinematics, Pose, Tyre};
+use chassis_model::{BodyId, Chassis, Kinematics, Pose, Side, Tyre};
 use nalgebra::{Isometry3, Translation3};
 use rapier3d::prelude::*;
 
@@ -23,8 +23,8 @@ fn park(slope_deg: f64, pose: impl FnOnce(&mut Pose)) -> Parked {
     world.integration_parameters.dt = 1.0 / 400.0;
     world.integration_parameters.num_solver_iterations = 8;
     world.integration_parameters.warmstart_joints = true;
-    let terrain = crate::terrain::Terrain::plane(slope_deg, crate::scenario::UphillSide::Left, 0.8)
-        .expect("a valid plane");
+    let terrain =
+        crate::terrain::Terrain::plane(slope_deg, Side::Left, 0.8).expect("a valid plane");
     crate::terrain::insert_ground(&terrain, &mut world.bodies, &mut world.colliders);
     let tilt = terrain.ground_frame();
     let normal = terrain.normal();
