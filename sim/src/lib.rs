@@ -30,3 +30,4 @@ pub mod record;
 pub mod scenario;
 pub mod terrain;
 pub mod vehicle;
+pub mod run;

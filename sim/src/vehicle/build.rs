@@ -21,17 +21,32 @@ pub struct ContactModel {
     /// Drive motor: N·m·s/rad per rad/s of speed error, and the torque limit per wheel.
     pub drive_damping_n_m_s: f32,
     pub drive_max_torque_n_m: f32,
+    /// Tyre radial stiffness and damping, and the travel before the rim bottoms out.
+    pub tyre_stiffness_n_m: f32,
+    pub tyre_damping_n_s_m: f32,
+    pub tyre_travel_m: f32,
 }
 
 impl Default for ContactModel {
     fn default() -> Self {
         Self {
+            // The damping must stay well below k·dt: the engine turns (k, c) into an implicit
+            // spring whose position correction shrinks as c/(k·dt) grows. With c = 5e5 the
+            // parked legs drifted 0.5° in 3 s; with 5e3 they hold to 0.05°.
             cylinder_stiffness_n_m: 5.0e7,
-            cylinder_damping_n_s_m: 5.0e5,
+            cylinder_damping_n_s_m: 5.0e3,
             steering_stiffness_n_m_rad: 5.0e6,
             steering_damping_n_m_s_rad: 2.0e5,
+            // A stiff speed servo: the wheel follows its target speed unless the torque limit
+            // binds. With a zero target it is the parking brake (creep about τ/c).
             drive_damping_n_m_s: 1.0e6,
-            drive_max_torque_n_m: 5.0e3,
+            // Assumed hydraulic wheel motor: 1 kN·m per wheel, 3.8 kN of traction each.
+            drive_max_torque_n_m: 1.0e3,
+            // Assumed tyre: 200 kN/m radially (8 mm under a sixth of the full load), damped near
+            // ζ = 0.3 for a 20 kg wheel on a sixth of the machine.
+            tyre_stiffness_n_m: 2.0e5,
+            tyre_damping_n_s_m: 4.0e3,
+            tyre_travel_m: 0.05,
         }
     }
 }
@@ -182,13 +197,26 @@ pub fn build_vehicle(
     let wheels = Tyre::ALL.map(|t| {
         let carrier = BodyId::Leg(Kinematics::wheel_carrier(t));
         let centre = config.wheel_centres[t.index()];
-        let joint = RevoluteJointBuilder::new(Vector::Y)
-            .local_anchor1(local(carrier, centre))
-            .local_anchor2(Vector::ZERO)
-            .motor_model(MotorModel::ForceBased)
-            .motor_velocity(0.0, model.drive_damping_n_m_s)
-            .motor_max_force(model.drive_max_torque_n_m)
-            .contacts_enabled(false);
+        // The tyre's joint: spin about the axle (AngY, the drive motor) and a radial spring
+        // along the frame's downward normal (LinX, the tyre's compliance); the rest locked.
+        let frame = if t.frame() == chassis_model::FrameId::Rear { BodyId::RearFrame } else { BodyId::FrontFrame };
+        let down = config.body(carrier).rotation.inverse() * (config.body(frame).rotation * -nalgebra::Vector3::z());
+        let axle = nalgebra::Vector3::y();
+        let basis = nalgebra::Rotation3::from_basis_unchecked(&[down, axle, down.cross(&axle)]);
+        let joint_rot = nalgebra::UnitQuaternion::from_rotation_matrix(&basis);
+        let frame1 = Isometry3::from_parts(nalgebra::Translation3::from((config.body(carrier).inverse() * centre).coords), joint_rot);
+        let frame2 = Isometry3::from_parts(nalgebra::Translation3::identity(), joint_rot);
+        let joint = GenericJointBuilder::new(JointAxesMask::LIN_Y | JointAxesMask::LIN_Z | JointAxesMask::ANG_X | JointAxesMask::ANG_Z)
+            .local_frame1(convert::pose(&frame1))
+            .local_frame2(convert::pose(&frame2))
+            .limits(JointAxis::LinX, [-model.tyre_travel_m, model.tyre_travel_m])
+            .motor_model(JointAxis::LinX, MotorModel::ForceBased)
+            .motor_position(JointAxis::LinX, 0.0, model.tyre_stiffness_n_m, model.tyre_damping_n_s_m)
+            .motor_model(JointAxis::AngY, MotorModel::ForceBased)
+            .motor_velocity(JointAxis::AngY, 0.0, model.drive_damping_n_m_s)
+            .motor_max_force(JointAxis::AngY, model.drive_max_torque_n_m)
+            .contacts_enabled(false)
+            .build();
         world
             .impulse_joints
             .insert(handle(carrier), handle(BodyId::Wheel(t)), joint, true)

@@ -10,12 +10,15 @@
 //!   free with limits or driven, as the chassis description says (AngZ yaw, AngY pitch, AngX roll);
 //! - legs: a revolute hinge each, whose angle is the swing angle (both frames are parallel at
 //!   swing zero, so the joint's zero is the kinematics' zero);
-//! - wheels: a revolute spin joint each, driven by a velocity motor with a torque limit;
+//! - wheels: one generic joint each, free to spin about the axle (a stiff speed servo with a
+//!   torque limit: drive and parking brake) and to move along the frame's downward normal
+//!   against a spring-damper (the tyre's radial compliance, which makes the four-wheel front
+//!   support share its load instead of rocking on three wheels); the ball collider is the tyre;
 //! - cylinders: parent → barrel spherical at B, barrel → rod prismatic along B→C (the actuator),
 //!   rod → leg spherical at C. The idle spin of barrel and rod about their own axis is harmless.
 
 mod build;
-pub(crate) mod convert;
+pub mod convert;
 pub mod sense;
 
 pub use build::{ContactModel, Vehicle, build_vehicle};

@@ -51,3 +51,37 @@ pub fn wheel_load_n(world: &PhysicsWorld, collider: ColliderHandle) -> f64 {
         .sum::<f64>()
         / dt
 }
+
+/// A cylinder's pin-to-pin length and its rate, from the barrel's origin (B) and the rod's (C).
+pub fn cylinder_length_rate(world: &PhysicsWorld, vehicle: &Vehicle, id: CylinderId) -> (f64, f64) {
+    let barrel = &world.bodies[vehicle.body(BodyId::Barrel(id))];
+    let rod = &world.bodies[vehicle.body(BodyId::Rod(id))];
+    let (b, c) = (barrel.translation(), rod.translation());
+    let axis = c - b;
+    let length = axis.length();
+    let rel = rod.velocity_at_point(c) - barrel.velocity_at_point(b);
+    let rate = if length > 0.0 { rel.dot(axis) / length } else { 0.0 };
+    (f64::from(length), f64::from(rate))
+}
+
+/// A cylinder's force, N, positive pushing: its servo's and its end stops' impulses over the
+/// last substep (joint impulses are per substep).
+pub fn cylinder_force_n(world: &PhysicsWorld, vehicle: &Vehicle, index: usize) -> f64 {
+    let p = &world.integration_parameters;
+    let per_step = p.num_solver_iterations as f64 / f64::from(p.dt);
+    world
+        .impulse_joints
+        .get(vehicle.cylinders[index])
+        .map_or(0.0, |j| {
+            let motor = j.data.motor(JointAxis::LinX).map_or(0.0, |m| m.impulse);
+            let limit = j.data.limits(JointAxis::LinX).map_or(0.0, |l| l.impulse);
+            // The impulse is the reaction on the barrel along +x (towards the rod end): a push
+            // appears as a negative reaction.
+            -f64::from(motor + limit) * per_step
+        })
+}
+
+/// Whether a frame's box carries any ground load: the machine lies on its body.
+pub fn frame_touches(world: &PhysicsWorld, collider: ColliderHandle) -> bool {
+    wheel_load_n(world, collider) > 1.0
+}

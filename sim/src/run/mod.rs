@@ -1,0 +1,182 @@
+//! The step loop: one run of a scenario, from the world's construction to the written results.
+//!
+//! ```text
+//! each step:   [control tick] sense -> controller.update(obs) -> hold the command
+//!              manoeuvre targets (speed, articulation, table tilt) -> actuate (hydraulics:
+//!              valve lag, flow, force and stroke limits) -> physics step -> finite check ->
+//!              [log tick] metrics -> record
+//! ```
+//!
+//! The tilt table turns gravity instead of the ground: for a table tilting at 0.25°/s the two
+//! are the same experiment, and the ground stays one fixed collider.
+
+mod sample;
+mod setup;
+
+use crate::metrics::{MetricsConfig, MetricsState};
+use crate::record::{self, TimeseriesWriter};
+use crate::scenario::{Manoeuvre, Scenario};
+use crate::vehicle::{ContactModel, actuate, sense};
+use chassis_model::{Chassis, Tyre};
+use controllers::{Command, Controller};
+use nalgebra::{UnitQuaternion, Vector3};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+pub use setup::World;
+
+/// The files a run writes into its output folder.
+pub const SCENARIO_FILE: &str = "scenario.toml";
+
+/// Why a run could not be carried out at all. A run that starts and then diverges is not an
+/// error: it ends with a failed summary.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    #[error("{0}")]
+    Terrain(#[from] crate::terrain::TerrainError),
+    #[error("{0}")]
+    Record(#[from] crate::record::RecordError),
+    #[error("cylinder {name}: {source}")]
+    Cylinder {
+        name: &'static str,
+        #[source]
+        source: crate::hydraulics::CylinderSpecError,
+    },
+    #[error("{path}: cannot create the output folder: {source}")]
+    OutputDir {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("writing {path}: {source}")]
+    Write {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+}
+
+/// The outcome of a run: its summary (also written as `summary.json`).
+pub type Outcome = crate::metrics::Summary;
+
+/// Run a scenario with a chassis and a controller, writing `timeseries.csv`, `summary.json` and
+/// the resolved `scenario.toml` into `out_dir`.
+pub fn run(
+    scenario: &Scenario,
+    chassis: &Chassis,
+    mut controller: Box<dyn Controller + Send>,
+    out_dir: &Path,
+) -> Result<Outcome, RunError> {
+    std::fs::create_dir_all(out_dir).map_err(|source| RunError::OutputDir {
+        path: out_dir.to_path_buf(),
+        source,
+    })?;
+    let resolved = scenario.to_toml_string().unwrap_or_default();
+    let scenario_path = out_dir.join(SCENARIO_FILE);
+    std::fs::write(&scenario_path, resolved).map_err(|source| RunError::Write {
+        path: scenario_path,
+        source,
+    })?;
+
+    let model = ContactModel::default();
+    let mut w = World::new(scenario, chassis, &model)?;
+    let cfg = MetricsConfig::new(chassis, &scenario.rollover);
+    let mut state = MetricsState::new(&cfg);
+    let mut extra_names: Vec<String> = vec!["target_speed_m_s".into(), "target_articulation_deg".into(), "table_tilt_deg".into()];
+    extra_names.extend(controller.signal_names().into_iter().map(|n| sanitize(&n)));
+    let extra_refs: Vec<&str> = extra_names.iter().map(String::as_str).collect();
+    let mut log = TimeseriesWriter::create(&out_dir.join(record::TIMESERIES_FILE), &extra_refs)?;
+
+    let dt = scenario.timing.dt_s;
+    let steps = (scenario.duration_s() / dt).round() as u64;
+    let control_every = ((scenario.timing.control_period_s / dt).round() as u64).max(1);
+    let log_every = ((scenario.output.log_period_s / dt).round() as u64).max(1);
+    let weight = chassis.total_mass() * 9.81;
+    let mut command = Command::hold();
+    let mut failure: Option<String> = None;
+    let mut tilt_liftoff_deg = None;
+    let mut circle_liftoff = None;
+    let started = Instant::now();
+    let mut done = 0;
+
+    for k in 0..steps {
+        let t = k as f64 * dt;
+        if k % control_every == 0 {
+            let s = sample::take(&w, t);
+            let m = crate::metrics::evaluate(&cfg, &s);
+            command = controller.update(&sample::observation(&w, &s, &m, scenario.timing.control_period_s));
+        }
+        let (target_speed, target_art, tilt) = targets(scenario, &w, t, &command);
+        w.set_gravity_tilt(tilt);
+        let wheel_rad_s = if scenario.brakes_applied(t) { 0.0 } else { target_speed / chassis.wheel_radius() };
+        actuate::set_wheel_speed(&mut w.physics, &w.vehicle, &model, wheel_rad_s);
+        actuate::set_articulation(&mut w.physics, &w.vehicle, &model, target_art);
+        w.actuate_cylinders(&command, &model, dt);
+
+        w.physics.step();
+        done = k + 1;
+        if let Some(problem) = w.divergence() {
+            failure = Some(format!("diverged at t = {:.4} s: {problem}", t + dt));
+            break;
+        }
+        w.observe_cylinders();
+        w.after_step(dt);
+
+        if done % log_every == 0 {
+            let s = sample::take(&w, t + dt);
+            let report = state.step(&cfg, &s);
+            let mut extra = vec![target_speed, target_art.to_degrees(), tilt.to_degrees()];
+            extra.extend(controller.signal_values());
+            log.write(&report.metrics, &extra)?;
+            let uphill_load: f64 = Tyre::ALL
+                .iter()
+                .filter(|ty| ty.side == w.terrain.uphill_side())
+                .map(|ty| report.metrics.load_n[ty.index()])
+                .sum();
+            if matches!(scenario.manoeuvre, Manoeuvre::TiltTable(_)) && tilt_liftoff_deg.is_none() && uphill_load < 0.01 * weight {
+                tilt_liftoff_deg = Some(tilt.to_degrees());
+            }
+            if matches!(scenario.manoeuvre, Manoeuvre::SteadyCircle(_)) && circle_liftoff.is_none() && !report.liftoffs.is_empty() {
+                circle_liftoff = Some(report.metrics.speed_m_s);
+            }
+        }
+    }
+    let wall = started.elapsed().as_secs_f64();
+    let hash = log.finish()?;
+    let summary = state.summary_mut();
+    summary.result_hash = Some(hash.hex());
+    summary.steps = done;
+    summary.steps_per_s = Some(done as f64 / wall.max(1e-9));
+    summary.realtime_factor = Some(done as f64 * dt / wall.max(1e-9));
+    summary.tilt_liftoff_deg = tilt_liftoff_deg;
+    summary.circle_liftoff_speed_m_s = circle_liftoff;
+    match failure {
+        Some(f) => summary.fail(f),
+        None => summary.complete(),
+    }
+    record::write_summary(&out_dir.join(record::SUMMARY_FILE), state.summary())?;
+    Ok(state.summary().clone())
+}
+
+/// Column names for controller signals: letters, digits and `_` only.
+fn sanitize(name: &str) -> String {
+    let s: String = name.chars().map(|c| if c.is_ascii_alphanumeric() { c } else { '_' }).collect();
+    format!("ctrl_{s}")
+}
+
+/// The manoeuvre's targets at time t, after the controller's speed limit: (speed m/s,
+/// articulation rad, table tilt above the terrain's slope rad).
+fn targets(scenario: &Scenario, w: &World, t: f64, command: &Command) -> (f64, f64, f64) {
+    let mut speed = scenario.target_speed_m_s(t);
+    if let Some(limit) = command.speed_limit_m_s {
+        speed = speed.min(limit.max(0.0));
+    }
+    let art = scenario.target_articulation_rad(t);
+    let tilt = scenario.ground_tilt_rad(t) - w.terrain.slope_rad();
+    (speed, art, tilt)
+}
+
+/// Gravity for a table tilted `extra_rad` beyond the terrain's slope, towards its downhill side.
+pub(crate) fn tilted_gravity(uphill_sign: f64, extra_rad: f64) -> Vector3<f64> {
+    UnitQuaternion::from_axis_angle(&Vector3::x_axis(), -uphill_sign * extra_rad) * Vector3::new(0.0, 0.0, -9.81)
+}

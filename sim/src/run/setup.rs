@@ -1,0 +1,176 @@
+//! The world of one run: engine, vehicle, terrain and the cylinders' hydraulic state.
+
+use super::RunError;
+use crate::hydraulics::{Cylinder, CylinderSpec, Measurement};
+use crate::scenario::Scenario;
+use crate::terrain::{Terrain, insert_ground};
+use crate::vehicle::{ContactModel, Vehicle, actuate, build_vehicle, convert, sense};
+use chassis_model::{BodyId, Chassis, CylinderId, Kinematics, Pose};
+use controllers::Command;
+use nalgebra::{Isometry3, Translation3, Vector3};
+use rapier3d::prelude::*;
+
+/// Clearance left under the lowest tyre when the machine is placed, m.
+const DROP_CLEARANCE_M: f64 = 0.002;
+/// A body this far from the origin, or this fast, means the solution has exploded.
+const RUNAWAY_DISTANCE_M: f32 = 1.0e4;
+const RUNAWAY_SPEED_M_S: f32 = 1.0e3;
+
+/// Everything that changes during a run.
+#[derive(Debug)]
+pub struct World<'a> {
+    pub chassis: &'a Chassis,
+    pub terrain: Terrain,
+    pub physics: PhysicsWorld,
+    pub vehicle: Vehicle,
+    pub cylinders: Vec<Cylinder>,
+    /// The cylinders' servo targets, integrated from the hydraulic model's speeds.
+    pub target_length_m: [f64; 6],
+    pub last_force_n: [f64; 6],
+    /// Group CM velocities after the last step (whole, front, rear) and the mean CM
+    /// accelerations over it: the change of momentum per step is exactly the external force.
+    pub cm_velocity: [Vector3<f64>; 3],
+    pub cm_accel: [Vector3<f64>; 3],
+}
+
+impl<'a> World<'a> {
+    pub fn new(scenario: &Scenario, chassis: &'a Chassis, model: &ContactModel) -> Result<Self, RunError> {
+        let terrain = Terrain::from_section(&scenario.terrain, scenario.seed)?;
+        let mut physics = PhysicsWorld::new();
+        physics.gravity = Vector::new(0.0, 0.0, -9.81);
+        let p = &mut physics.integration_parameters;
+        p.dt = scenario.timing.dt_s as f32;
+        p.num_solver_iterations = scenario.timing.solver_iterations as usize;
+        p.warmstart_joints = true;
+        insert_ground(&terrain, &mut physics.bodies, &mut physics.colliders);
+
+        let mut pose = Pose::nominal(chassis);
+        pose.articulation_rad = scenario.target_articulation_rad(0.0);
+        let world_from_rear = placement(chassis, &terrain, &pose);
+        let vehicle = build_vehicle(&mut physics, chassis, &pose, &world_from_rear, model);
+        let cylinders = CylinderId::ALL
+            .iter()
+            .map(|id| {
+                Cylinder::new(CylinderSpec::from_chassis(chassis, id.kind), vehicle.assembly_length_m[id.index()])
+                    .map_err(|source| RunError::Cylinder { name: id.name(), source })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(Self {
+            chassis,
+            target_length_m: vehicle.assembly_length_m,
+            last_force_n: [0.0; 6],
+            terrain,
+            physics,
+            vehicle,
+            cylinders,
+            cm_velocity: [Vector3::zeros(); 3],
+            cm_accel: [Vector3::zeros(); 3],
+        })
+    }
+
+    /// Tilt gravity by `extra_rad` beyond the terrain's slope (the tilt table).
+    pub fn set_gravity_tilt(&mut self, extra_rad: f64) {
+        let g = super::tilted_gravity(self.terrain.uphill_side().sign(), extra_rad);
+        self.physics.gravity = convert::vec(&g);
+    }
+
+    pub fn gravity(&self) -> Vector3<f64> {
+        convert::to_vec(self.physics.gravity)
+    }
+
+    /// The actuator stage: each held command through the hydraulic model into its servo.
+    pub fn actuate_cylinders(&mut self, command: &Command, model: &ContactModel, dt: f64) {
+        for id in CylinderId::ALL {
+            let i = id.index();
+            let out = self.cylinders[i].step(&command.cylinder(id), dt);
+            let (lo, hi) = self.chassis.mechanism(id.kind).stroke_limits();
+            self.target_length_m[i] = (self.target_length_m[i] + out.target_speed_m_s * dt).clamp(lo, hi);
+            let max_force = out.symmetric_max_force_n(self.last_force_n[i]);
+            actuate::set_cylinder(
+                &mut self.physics,
+                &self.vehicle,
+                model,
+                i,
+                self.target_length_m[i],
+                out.target_speed_m_s,
+                max_force,
+            );
+        }
+    }
+
+    /// Feed the engine's cylinder lengths, rates and forces back into the hydraulic model.
+    pub fn observe_cylinders(&mut self) {
+        for id in CylinderId::ALL {
+            let i = id.index();
+            let (length_m, rate_m_s) = sense::cylinder_length_rate(&self.physics, &self.vehicle, id);
+            let force_n = sense::cylinder_force_n(&self.physics, &self.vehicle, i);
+            self.last_force_n[i] = force_n;
+            self.cylinders[i].observe(Measurement { length_m, rate_m_s, force_n });
+        }
+    }
+
+    /// Mass, CM and CM velocity of the whole machine, the front group and the rear group.
+    pub fn groups(&self) -> [(f64, Vector3<f64>, Vector3<f64>); 3] {
+        let mut sums = [(0.0, Vector3::zeros(), Vector3::zeros()); 3];
+        for (id, h) in &self.vehicle.bodies {
+            let b = &self.physics.bodies[*h];
+            let m = f64::from(b.mass());
+            let c = convert::to_vec(b.center_of_mass());
+            let v = convert::to_vec(b.linvel());
+            let slot = if id.frame() == chassis_model::FrameId::Front { 1 } else { 2 };
+            for i in [0, slot] {
+                sums[i].0 += m;
+                sums[i].1 += m * c;
+                sums[i].2 += m * v;
+            }
+        }
+        sums.map(|(m, c, v)| (m, c / m, v / m))
+    }
+
+    /// Book-keeping after each physics step: the CM accelerations.
+    pub fn after_step(&mut self, dt: f64) {
+        let g = self.groups();
+        for i in 0..3 {
+            self.cm_accel[i] = (g[i].2 - self.cm_velocity[i]) / dt;
+            self.cm_velocity[i] = g[i].2;
+        }
+    }
+
+    /// The first body whose state is not finite or has run away, if any, in model order.
+    pub fn divergence(&self) -> Option<String> {
+        self.vehicle.bodies.iter().find_map(|(id, h)| {
+            let b = &self.physics.bodies[*h];
+            let (p, v) = (b.translation(), b.linvel());
+            let bad = !p.is_finite() || !v.is_finite() || p.length() > RUNAWAY_DISTANCE_M || v.length() > RUNAWAY_SPEED_M_S;
+            bad.then(|| format!("body {} at position {:?}, velocity {:?} m/s", id.name(), p.to_array(), v.to_array()))
+        })
+    }
+}
+
+/// Where to put the rear frame so the machine stands on the ground just above it: aligned
+/// with the slope, lifted along the normal until no tyre is below the surface.
+fn placement(chassis: &Chassis, terrain: &Terrain, pose: &Pose) -> Isometry3<f64> {
+    let config = Kinematics::new(chassis).configuration(pose);
+    let tilt = terrain.ground_frame();
+    let normal = terrain.normal();
+    let lowest = config.wheel_centres.iter().map(|c| c.z).fold(f64::INFINITY, f64::min);
+    let base = Isometry3::from_parts(Translation3::from(normal * (chassis.wheel_radius() - lowest)), tilt);
+    // Relief: raise the machine by the most any tyre's contact would sink into the ground.
+    let sink = config
+        .contacts(chassis.wheel_radius(), &Vector3::z())
+        .iter()
+        .map(|c| {
+            let p = base * c;
+            (terrain.height_at(p.x, p.y) - p.z).max(0.0)
+        })
+        .fold(0.0, f64::max);
+    Isometry3::from_parts(
+        Translation3::from(base.translation.vector + Vector3::z() * (sink + DROP_CLEARANCE_M)),
+        tilt,
+    )
+}
+
+/// A body's world pose, f64.
+pub(crate) fn pose_of(w: &World<'_>, id: BodyId) -> Isometry3<f64> {
+    sense::body_pose(&w.physics, &w.vehicle, id)
+}

@@ -1,0 +1,49 @@
+//! Driving the vehicle's joint motors: the actuator stage's only contact with the engine.
+
+use super::{ContactModel, Vehicle};
+use rapier3d::prelude::*;
+
+/// Every wheel's speed servo: `wheel_rad_s` about the axle (0 brakes).
+pub fn set_wheel_speed(world: &mut PhysicsWorld, vehicle: &Vehicle, model: &ContactModel, wheel_rad_s: f64) {
+    for h in vehicle.wheels {
+        if let Some(j) = world.impulse_joints.get_mut(h, true) {
+            j.data
+                .set_motor_velocity(JointAxis::AngY, wheel_rad_s as f32, model.drive_damping_n_m_s);
+        }
+    }
+}
+
+/// The steering servo's target angle.
+pub fn set_articulation(world: &mut PhysicsWorld, vehicle: &Vehicle, model: &ContactModel, target_rad: f64) {
+    if let Some(j) = world.impulse_joints.get_mut(vehicle.waist, true) {
+        j.data.set_motor_position(
+            JointAxis::AngZ,
+            target_rad as f32,
+            model.steering_stiffness_n_m_rad,
+            model.steering_damping_n_m_s_rad,
+        );
+    }
+}
+
+/// One cylinder's servo: track `length_m` moving at `speed_m_s`, with at most `max_force_n`.
+pub fn set_cylinder(
+    world: &mut PhysicsWorld,
+    vehicle: &Vehicle,
+    model: &ContactModel,
+    index: usize,
+    length_m: f64,
+    speed_m_s: f64,
+    max_force_n: f64,
+) {
+    let offset = length_m - vehicle.assembly_length_m[index];
+    if let Some(j) = world.impulse_joints.get_mut(vehicle.cylinders[index], true) {
+        j.data.set_motor(
+            JointAxis::LinX,
+            offset as f32,
+            speed_m_s as f32,
+            model.cylinder_stiffness_n_m,
+            model.cylinder_damping_n_s_m,
+        );
+        j.data.set_motor_max_force(JointAxis::LinX, max_force_n as f32);
+    }
+}
