@@ -27,7 +27,7 @@
 pub mod hydraulics;
 pub mod metrics;
 pub mod record;
+pub mod run;
 pub mod scenario;
 pub mod terrain;
 pub mod vehicle;
-pub mod run;

@@ -20,6 +20,10 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// Run a scenario headless: timeseries.csv, summary.json and the resolved scenario.toml.
+    Run(commands::run::Args),
+    /// Steps per second and real-time factor of the reference scenario (median of runs).
+    Bench(commands::bench::Args),
     /// Wheel centres, tyre contacts, CMs and the paper's index for one pose, as JSON.
     Kinematics(commands::kinematics::Args),
     /// The paper's section 3 analysis: static index on a side slope and the quasi-static
@@ -32,6 +36,8 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
+        Command::Run(args) => commands::run::run(&args),
+        Command::Bench(args) => commands::bench::run(&args),
         Command::Kinematics(args) => commands::kinematics::run(&args),
         Command::Static(args) => commands::static_analysis::run(&args),
         Command::FuzzyEval(args) => commands::fuzzy_eval::run(&args),

@@ -156,3 +156,46 @@ fn fuzzy_eval_gives_the_same_numbers_for_toml_and_fis() {
     ]);
     assert_eq!(wrong.status.code(), Some(2));
 }
+
+#[test]
+fn run_writes_the_results_and_reports_the_summary() {
+    let out = std::env::temp_dir().join("chassis_sim_cli_run");
+    let o = chassis_sim(&[
+        "run",
+        &repo("scenarios/examples/park.toml"),
+        "--out",
+        out.to_str().expect("utf-8"),
+        "--set",
+        "manoeuvre.duration_s=1",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("summary JSON");
+    assert_eq!(v["status"], "completed");
+    assert_eq!(v["steps"], 400);
+    let file: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out.join("summary.json")).expect("summary.json"),
+    )
+    .expect("JSON");
+    assert_eq!(file["result_hash"], v["result_hash"]);
+}
+
+#[test]
+fn a_bad_scenario_exits_2_and_leaves_earlier_results_alone() {
+    let out = std::env::temp_dir().join("chassis_sim_cli_run_keep");
+    std::fs::create_dir_all(&out).expect("dir");
+    std::fs::write(out.join("summary.json"), "{\"earlier\": true}").expect("write");
+    let o = chassis_sim(&[
+        "run",
+        &repo("scenarios/examples/park.toml"),
+        "--out",
+        out.to_str().expect("utf-8"),
+        "--set",
+        "manoeuvre.duraton_s=1",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("duraton_s"), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read_to_string(out.join("summary.json")).expect("kept"),
+        "{\"earlier\": true}"
+    );
+}

@@ -1,7 +1,9 @@
 //! One module per subcommand.
 
+pub mod bench;
 pub mod fuzzy_eval;
 pub mod kinematics;
+pub mod run;
 pub mod static_analysis;
 
 use anyhow::Context;

@@ -16,7 +16,7 @@ mod setup;
 use crate::metrics::{MetricsConfig, MetricsState};
 use crate::record::{self, TimeseriesWriter};
 use crate::scenario::{Manoeuvre, Scenario};
-use crate::vehicle::{ContactModel, actuate, sense};
+use crate::vehicle::{ContactModel, actuate};
 use chassis_model::{Chassis, Tyre};
 use controllers::{Command, Controller};
 use nalgebra::{UnitQuaternion, Vector3};
@@ -82,7 +82,11 @@ pub fn run(
     let mut w = World::new(scenario, chassis, &model)?;
     let cfg = MetricsConfig::new(chassis, &scenario.rollover);
     let mut state = MetricsState::new(&cfg);
-    let mut extra_names: Vec<String> = vec!["target_speed_m_s".into(), "target_articulation_deg".into(), "table_tilt_deg".into()];
+    let mut extra_names: Vec<String> = vec![
+        "target_speed_m_s".into(),
+        "target_articulation_deg".into(),
+        "table_tilt_deg".into(),
+    ];
     extra_names.extend(controller.signal_names().into_iter().map(|n| sanitize(&n)));
     let extra_refs: Vec<&str> = extra_names.iter().map(String::as_str).collect();
     let mut log = TimeseriesWriter::create(&out_dir.join(record::TIMESERIES_FILE), &extra_refs)?;
@@ -104,11 +108,20 @@ pub fn run(
         if k % control_every == 0 {
             let s = sample::take(&w, t);
             let m = crate::metrics::evaluate(&cfg, &s);
-            command = controller.update(&sample::observation(&w, &s, &m, scenario.timing.control_period_s));
+            command = controller.update(&sample::observation(
+                &w,
+                &s,
+                &m,
+                scenario.timing.control_period_s,
+            ));
         }
         let (target_speed, target_art, tilt) = targets(scenario, &w, t, &command);
         w.set_gravity_tilt(tilt);
-        let wheel_rad_s = if scenario.brakes_applied(t) { 0.0 } else { target_speed / chassis.wheel_radius() };
+        let wheel_rad_s = if scenario.brakes_applied(t) {
+            0.0
+        } else {
+            target_speed / chassis.wheel_radius()
+        };
         actuate::set_wheel_speed(&mut w.physics, &w.vehicle, &model, wheel_rad_s);
         actuate::set_articulation(&mut w.physics, &w.vehicle, &model, target_art);
         w.actuate_cylinders(&command, &model, dt);
@@ -133,10 +146,16 @@ pub fn run(
                 .filter(|ty| ty.side == w.terrain.uphill_side())
                 .map(|ty| report.metrics.load_n[ty.index()])
                 .sum();
-            if matches!(scenario.manoeuvre, Manoeuvre::TiltTable(_)) && tilt_liftoff_deg.is_none() && uphill_load < 0.01 * weight {
+            if matches!(scenario.manoeuvre, Manoeuvre::TiltTable(_))
+                && tilt_liftoff_deg.is_none()
+                && uphill_load < 0.01 * weight
+            {
                 tilt_liftoff_deg = Some(tilt.to_degrees());
             }
-            if matches!(scenario.manoeuvre, Manoeuvre::SteadyCircle(_)) && circle_liftoff.is_none() && !report.liftoffs.is_empty() {
+            if matches!(scenario.manoeuvre, Manoeuvre::SteadyCircle(_))
+                && circle_liftoff.is_none()
+                && !report.liftoffs.is_empty()
+            {
                 circle_liftoff = Some(report.metrics.speed_m_s);
             }
         }
@@ -160,7 +179,10 @@ pub fn run(
 
 /// Column names for controller signals: letters, digits and `_` only.
 fn sanitize(name: &str) -> String {
-    let s: String = name.chars().map(|c| if c.is_ascii_alphanumeric() { c } else { '_' }).collect();
+    let s: String = name
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
+        .collect();
     format!("ctrl_{s}")
 }
 
@@ -178,5 +200,6 @@ fn targets(scenario: &Scenario, w: &World, t: f64, command: &Command) -> (f64, f
 
 /// Gravity for a table tilted `extra_rad` beyond the terrain's slope, towards its downhill side.
 pub(crate) fn tilted_gravity(uphill_sign: f64, extra_rad: f64) -> Vector3<f64> {
-    UnitQuaternion::from_axis_angle(&Vector3::x_axis(), -uphill_sign * extra_rad) * Vector3::new(0.0, 0.0, -9.81)
+    UnitQuaternion::from_axis_angle(&Vector3::x_axis(), -uphill_sign * extra_rad)
+        * Vector3::new(0.0, 0.0, -9.81)
 }

@@ -17,7 +17,7 @@ const RUNAWAY_DISTANCE_M: f32 = 1.0e4;
 const RUNAWAY_SPEED_M_S: f32 = 1.0e3;
 
 /// Everything that changes during a run.
-#[derive(Debug)]
+#[allow(missing_debug_implementations)] // the engine's world has no Debug
 pub struct World<'a> {
     pub chassis: &'a Chassis,
     pub terrain: Terrain,
@@ -34,7 +34,11 @@ pub struct World<'a> {
 }
 
 impl<'a> World<'a> {
-    pub fn new(scenario: &Scenario, chassis: &'a Chassis, model: &ContactModel) -> Result<Self, RunError> {
+    pub fn new(
+        scenario: &Scenario,
+        chassis: &'a Chassis,
+        model: &ContactModel,
+    ) -> Result<Self, RunError> {
         let terrain = Terrain::from_section(&scenario.terrain, scenario.seed)?;
         let mut physics = PhysicsWorld::new();
         physics.gravity = Vector::new(0.0, 0.0, -9.81);
@@ -42,6 +46,7 @@ impl<'a> World<'a> {
         p.dt = scenario.timing.dt_s as f32;
         p.num_solver_iterations = scenario.timing.solver_iterations as usize;
         p.warmstart_joints = true;
+        p.num_internal_pgs_iterations = crate::vehicle::PGS_ITERATIONS;
         insert_ground(&terrain, &mut physics.bodies, &mut physics.colliders);
 
         let mut pose = Pose::nominal(chassis);
@@ -51,8 +56,14 @@ impl<'a> World<'a> {
         let cylinders = CylinderId::ALL
             .iter()
             .map(|id| {
-                Cylinder::new(CylinderSpec::from_chassis(chassis, id.kind), vehicle.assembly_length_m[id.index()])
-                    .map_err(|source| RunError::Cylinder { name: id.name(), source })
+                Cylinder::new(
+                    CylinderSpec::from_chassis(chassis, id.kind),
+                    vehicle.assembly_length_m[id.index()],
+                )
+                .map_err(|source| RunError::Cylinder {
+                    name: id.name(),
+                    source,
+                })
             })
             .collect::<Result<Vec<_>, _>>()?;
         Ok(Self {
@@ -84,7 +95,8 @@ impl<'a> World<'a> {
             let i = id.index();
             let out = self.cylinders[i].step(&command.cylinder(id), dt);
             let (lo, hi) = self.chassis.mechanism(id.kind).stroke_limits();
-            self.target_length_m[i] = (self.target_length_m[i] + out.target_speed_m_s * dt).clamp(lo, hi);
+            self.target_length_m[i] =
+                (self.target_length_m[i] + out.target_speed_m_s * dt).clamp(lo, hi);
             let max_force = out.symmetric_max_force_n(self.last_force_n[i]);
             actuate::set_cylinder(
                 &mut self.physics,
@@ -102,10 +114,15 @@ impl<'a> World<'a> {
     pub fn observe_cylinders(&mut self) {
         for id in CylinderId::ALL {
             let i = id.index();
-            let (length_m, rate_m_s) = sense::cylinder_length_rate(&self.physics, &self.vehicle, id);
+            let (length_m, rate_m_s) =
+                sense::cylinder_length_rate(&self.physics, &self.vehicle, id);
             let force_n = sense::cylinder_force_n(&self.physics, &self.vehicle, i);
             self.last_force_n[i] = force_n;
-            self.cylinders[i].observe(Measurement { length_m, rate_m_s, force_n });
+            self.cylinders[i].observe(Measurement {
+                length_m,
+                rate_m_s,
+                force_n,
+            });
         }
     }
 
@@ -117,7 +134,11 @@ impl<'a> World<'a> {
             let m = f64::from(b.mass());
             let c = convert::to_vec(b.center_of_mass());
             let v = convert::to_vec(b.linvel());
-            let slot = if id.frame() == chassis_model::FrameId::Front { 1 } else { 2 };
+            let slot = if id.frame() == chassis_model::FrameId::Front {
+                1
+            } else {
+                2
+            };
             for i in [0, slot] {
                 sums[i].0 += m;
                 sums[i].1 += m * c;
@@ -129,10 +150,9 @@ impl<'a> World<'a> {
 
     /// Book-keeping after each physics step: the CM accelerations.
     pub fn after_step(&mut self, dt: f64) {
-        let g = self.groups();
-        for i in 0..3 {
-            self.cm_accel[i] = (g[i].2 - self.cm_velocity[i]) / dt;
-            self.cm_velocity[i] = g[i].2;
+        for (i, (_, _, v)) in self.groups().into_iter().enumerate() {
+            self.cm_accel[i] = (v - self.cm_velocity[i]) / dt;
+            self.cm_velocity[i] = v;
         }
     }
 
@@ -141,8 +161,18 @@ impl<'a> World<'a> {
         self.vehicle.bodies.iter().find_map(|(id, h)| {
             let b = &self.physics.bodies[*h];
             let (p, v) = (b.translation(), b.linvel());
-            let bad = !p.is_finite() || !v.is_finite() || p.length() > RUNAWAY_DISTANCE_M || v.length() > RUNAWAY_SPEED_M_S;
-            bad.then(|| format!("body {} at position {:?}, velocity {:?} m/s", id.name(), p.to_array(), v.to_array()))
+            let bad = !p.is_finite()
+                || !v.is_finite()
+                || p.length() > RUNAWAY_DISTANCE_M
+                || v.length() > RUNAWAY_SPEED_M_S;
+            bad.then(|| {
+                format!(
+                    "body {} at position {:?}, velocity {:?} m/s",
+                    id.name(),
+                    p.to_array(),
+                    v.to_array()
+                )
+            })
         })
     }
 }
@@ -153,8 +183,15 @@ fn placement(chassis: &Chassis, terrain: &Terrain, pose: &Pose) -> Isometry3<f64
     let config = Kinematics::new(chassis).configuration(pose);
     let tilt = terrain.ground_frame();
     let normal = terrain.normal();
-    let lowest = config.wheel_centres.iter().map(|c| c.z).fold(f64::INFINITY, f64::min);
-    let base = Isometry3::from_parts(Translation3::from(normal * (chassis.wheel_radius() - lowest)), tilt);
+    let lowest = config
+        .wheel_centres
+        .iter()
+        .map(|c| c.z)
+        .fold(f64::INFINITY, f64::min);
+    let base = Isometry3::from_parts(
+        Translation3::from(normal * (chassis.wheel_radius() - lowest)),
+        tilt,
+    );
     // Relief: raise the machine by the most any tyre's contact would sink into the ground.
     let sink = config
         .contacts(chassis.wheel_radius(), &Vector3::z())

@@ -205,6 +205,12 @@ impl Scenario {
                 }
             }
         }
+        if let ControllerConfig::Fuzzy(f) = &mut self.controller {
+            match layering::resolve_path(&f.rule_base, base_dir) {
+                Ok(p) => f.rule_base = p,
+                Err(m) => problems.push(Problem::new("controller.rule_base", m)),
+            }
+        }
         if problems.is_empty() {
             Ok(())
         } else {

@@ -4,17 +4,30 @@ use super::{ContactModel, Vehicle};
 use rapier3d::prelude::*;
 
 /// Every wheel's speed servo: `wheel_rad_s` about the axle (0 brakes).
-pub fn set_wheel_speed(world: &mut PhysicsWorld, vehicle: &Vehicle, model: &ContactModel, wheel_rad_s: f64) {
+pub fn set_wheel_speed(
+    world: &mut PhysicsWorld,
+    vehicle: &Vehicle,
+    model: &ContactModel,
+    wheel_rad_s: f64,
+) {
     for h in vehicle.wheels {
         if let Some(j) = world.impulse_joints.get_mut(h, true) {
-            j.data
-                .set_motor_velocity(JointAxis::AngY, wheel_rad_s as f32, model.drive_damping_n_m_s);
+            j.data.set_motor_velocity(
+                JointAxis::AngY,
+                wheel_rad_s as f32,
+                model.drive_damping_n_m_s,
+            );
         }
     }
 }
 
 /// The steering servo's target angle.
-pub fn set_articulation(world: &mut PhysicsWorld, vehicle: &Vehicle, model: &ContactModel, target_rad: f64) {
+pub fn set_articulation(
+    world: &mut PhysicsWorld,
+    vehicle: &Vehicle,
+    model: &ContactModel,
+    target_rad: f64,
+) {
     if let Some(j) = world.impulse_joints.get_mut(vehicle.waist, true) {
         j.data.set_motor_position(
             JointAxis::AngZ,
@@ -44,6 +57,7 @@ pub fn set_cylinder(
             model.cylinder_stiffness_n_m,
             model.cylinder_damping_n_s_m,
         );
-        j.data.set_motor_max_force(JointAxis::LinX, max_force_n as f32);
+        j.data
+            .set_motor_max_force(JointAxis::LinX, max_force_n as f32);
     }
 }

@@ -199,24 +199,42 @@ pub fn build_vehicle(
         let centre = config.wheel_centres[t.index()];
         // The tyre's joint: spin about the axle (AngY, the drive motor) and a radial spring
         // along the frame's downward normal (LinX, the tyre's compliance); the rest locked.
-        let frame = if t.frame() == chassis_model::FrameId::Rear { BodyId::RearFrame } else { BodyId::FrontFrame };
-        let down = config.body(carrier).rotation.inverse() * (config.body(frame).rotation * -nalgebra::Vector3::z());
+        let frame = if t.frame() == chassis_model::FrameId::Rear {
+            BodyId::RearFrame
+        } else {
+            BodyId::FrontFrame
+        };
+        let down = config.body(carrier).rotation.inverse()
+            * (config.body(frame).rotation * -nalgebra::Vector3::z());
         let axle = nalgebra::Vector3::y();
         let basis = nalgebra::Rotation3::from_basis_unchecked(&[down, axle, down.cross(&axle)]);
         let joint_rot = nalgebra::UnitQuaternion::from_rotation_matrix(&basis);
-        let frame1 = Isometry3::from_parts(nalgebra::Translation3::from((config.body(carrier).inverse() * centre).coords), joint_rot);
+        let frame1 = Isometry3::from_parts(
+            nalgebra::Translation3::from((config.body(carrier).inverse() * centre).coords),
+            joint_rot,
+        );
         let frame2 = Isometry3::from_parts(nalgebra::Translation3::identity(), joint_rot);
-        let joint = GenericJointBuilder::new(JointAxesMask::LIN_Y | JointAxesMask::LIN_Z | JointAxesMask::ANG_X | JointAxesMask::ANG_Z)
-            .local_frame1(convert::pose(&frame1))
-            .local_frame2(convert::pose(&frame2))
-            .limits(JointAxis::LinX, [-model.tyre_travel_m, model.tyre_travel_m])
-            .motor_model(JointAxis::LinX, MotorModel::ForceBased)
-            .motor_position(JointAxis::LinX, 0.0, model.tyre_stiffness_n_m, model.tyre_damping_n_s_m)
-            .motor_model(JointAxis::AngY, MotorModel::ForceBased)
-            .motor_velocity(JointAxis::AngY, 0.0, model.drive_damping_n_m_s)
-            .motor_max_force(JointAxis::AngY, model.drive_max_torque_n_m)
-            .contacts_enabled(false)
-            .build();
+        let joint = GenericJointBuilder::new(
+            JointAxesMask::LIN_Y
+                | JointAxesMask::LIN_Z
+                | JointAxesMask::ANG_X
+                | JointAxesMask::ANG_Z,
+        )
+        .local_frame1(convert::pose(&frame1))
+        .local_frame2(convert::pose(&frame2))
+        .limits(JointAxis::LinX, [-model.tyre_travel_m, model.tyre_travel_m])
+        .motor_model(JointAxis::LinX, MotorModel::ForceBased)
+        .motor_position(
+            JointAxis::LinX,
+            0.0,
+            model.tyre_stiffness_n_m,
+            model.tyre_damping_n_s_m,
+        )
+        .motor_model(JointAxis::AngY, MotorModel::ForceBased)
+        .motor_velocity(JointAxis::AngY, 0.0, model.drive_damping_n_m_s)
+        .motor_max_force(JointAxis::AngY, model.drive_max_torque_n_m)
+        .contacts_enabled(false)
+        .build();
         world
             .impulse_joints
             .insert(handle(carrier), handle(BodyId::Wheel(t)), joint, true)

@@ -17,11 +17,16 @@
 //! - cylinders: parent → barrel spherical at B, barrel → rod prismatic along B→C (the actuator),
 //!   rod → leg spherical at C. The idle spin of barrel and rod about their own axis is harmless.
 
+pub mod actuate;
 mod build;
 pub mod convert;
 pub mod sense;
 
 pub use build::{ContactModel, Vehicle, build_vehicle};
+
+/// Projected Gauss-Seidel iterations per substep. Two instead of the engine's one cut the parked
+/// machine's creep on 30° from 12 mm/s to 3 mm/s for about a fifth more step time.
+pub const PGS_ITERATIONS: usize = 2;
 
 #[cfg(test)]
 mod tests;

@@ -60,7 +60,11 @@ pub fn cylinder_length_rate(world: &PhysicsWorld, vehicle: &Vehicle, id: Cylinde
     let axis = c - b;
     let length = axis.length();
     let rel = rod.velocity_at_point(c) - barrel.velocity_at_point(b);
-    let rate = if length > 0.0 { rel.dot(axis) / length } else { 0.0 };
+    let rate = if length > 0.0 {
+        rel.dot(axis) / length
+    } else {
+        0.0
+    };
     (f64::from(length), f64::from(rate))
 }
 

@@ -23,6 +23,7 @@ fn park(slope_deg: f64, pose: impl FnOnce(&mut Pose)) -> Parked {
     world.integration_parameters.dt = 1.0 / 400.0;
     world.integration_parameters.num_solver_iterations = 8;
     world.integration_parameters.warmstart_joints = true;
+    world.integration_parameters.num_internal_pgs_iterations = super::PGS_ITERATIONS;
     let terrain =
         crate::terrain::Terrain::plane(slope_deg, Side::Left, 0.8).expect("a valid plane");
     crate::terrain::insert_ground(&terrain, &mut world.bodies, &mut world.colliders);
@@ -67,34 +68,55 @@ impl Parked {
     }
 }
 
-// Open, measured with this build (1/400 s, 8 substeps): parked, the machine creeps at 1.2 cm/s
-// while the bogie hinges drift (0.4-0.6° in 1 s, also on level ground), the free waist pitch
-// folds (−0.5° after 1 s) and tyres 1 and 2 unload. Cylinder servo stiffness from 5e6 to 5e8 N/m
-// gives identical results: the motor is already rigid, the error is the solver's convergence
-// on the cylinder loops (6 kg barrels and 3 kg rods between 300 kg frames). At 16 substeps the
-// drift falls below 0.1° and the loads look right (sum 8185 N against 8156 N) but creep stays
-// at 3.7 mm/s. Tyre compliance, a position-held brake and a better-conditioned joint layout are
-// the next step.
+// Guards the actuator and tyre tuning: with the cylinder servo's damping at 5e5 N·s/m (above
+// k·dt) the legs drifted 0.5° in 3 s; rigid tyres let the four-wheel front support rock onto
+// three wheels and the sum of the loads missed m·g·cos 30° by 3.5 %.
 #[test]
-#[ignore = "open: parked machine creeps 1.2 cm/s (no tyre compliance, velocity-servo brake)"]
-fn parked_on_30_degrees_the_ground_carries_m_g_cos_slope_and_nothing_creeps() {
+fn parked_on_30_degrees_the_ground_carries_m_g_cos_slope_and_the_cylinders_hold() {
     let mut p = park(30.0, |_| {});
-    p.run(2.0);
+    let start = sense::measured_pose(&p.world, &p.vehicle);
+    p.run(3.0);
     let expected = p.chassis.total_mass() * G * 30f64.to_radians().cos();
     let total = p.total_load();
     assert!(
         (total - expected).abs() < 0.01 * expected,
         "{total} N vs {expected} N"
     );
-    let rear = &p.world.bodies[p.vehicle.body(BodyId::RearFrame)];
-    let speed = rear.linvel().length();
-    assert!(speed < 1e-3, "the parked machine creeps at {speed} m/s");
+    let end = sense::measured_pose(&p.world, &p.vehicle);
+    for i in 0..6 {
+        let drift = (end.swing_rad[i] - start.swing_rad[i]).to_degrees().abs();
+        assert!(
+            drift < 0.1,
+            "leg {i} swung {drift}° with its cylinder holding"
+        );
+    }
 }
 
-// Open: joint compliance under the parked load leaves wheel centres 1.0 mm (straight) to
-// 2.2 mm (20° articulation) from the kinematics at the measured joint angles.
+// Open: measured with this build, parked on 30° with the wheel servos at zero speed the rear
+// frame still moves 2.5-3 mm/s (mostly down the normal and along x) while load migrates from
+// tyre 2 to tyre 4; 12 mm/s with one PGS iteration per substep. The tyres slide rather than
+// roll (their spin is far below their travel over r).
 #[test]
-#[ignore = "open: 1-2.2 mm joint sag under load, target 1 mm"]
+#[ignore = "open: parked machine creeps 2.5-3 mm/s, target 1 mm/s"]
+fn parked_on_30_degrees_with_brakes_the_machine_creeps_less_than_1_mm_s() {
+    let mut p = park(30.0, |_| {});
+    p.run(2.0);
+    let at = |p: &Parked| {
+        sense::body_pose(&p.world, &p.vehicle, BodyId::RearFrame)
+            .translation
+            .vector
+    };
+    let before = at(&p);
+    p.run(1.0);
+    let creep = (at(&p) - before).norm();
+    assert!(creep < 1e-3, "the parked machine creeps {creep} m in 1 s");
+}
+
+/// The physics legs sit where the product of exponentials puts them at the joint angles the
+/// physics reports: the joints' frames and anchors agree with the kinematics, and joint sag
+/// under the parked load stays below a millimetre. (Wheel centres also move by the tyres'
+/// radial deflection, which the kinematics does not model; the carriers are compared.)
+#[test]
 fn physics_bodies_sit_where_the_product_of_exponentials_puts_them() {
     for (articulation, swing_offset) in [(0.0, 0.0), (20.0, 5.0), (-25.0, -4.0)] {
         let mut p = park(30.0, |pose| {
@@ -105,12 +127,15 @@ fn physics_bodies_sit_where_the_product_of_exponentials_puts_them() {
         });
         p.run(1.0);
         let measured = sense::measured_pose(&p.world, &p.vehicle);
-        let config = Kinematics::new(&p.chassis).configuration(&measured);
+        let k = Kinematics::new(&p.chassis);
         let rear = sense::body_pose(&p.world, &p.vehicle, BodyId::RearFrame);
         for t in Tyre::ALL {
-            let wheel = sense::body_pose(&p.world, &p.vehicle, BodyId::Wheel(t));
-            let physics = rear.inverse() * nalgebra::Point3::from(wheel.translation.vector);
-            let poe = config.wheel_centres[t.index()];
+            let carrier = BodyId::Leg(Kinematics::wheel_carrier(t));
+            let hub_local = k.body_pose(carrier, &Pose::nominal(&p.chassis)).inverse()
+                * k.configuration(&Pose::nominal(&p.chassis)).wheel_centres[t.index()];
+            let physics =
+                rear.inverse() * (sense::body_pose(&p.world, &p.vehicle, carrier) * hub_local);
+            let poe = k.configuration(&measured).wheel_centres[t.index()];
             let err = (physics - poe).norm();
             assert!(err < 1e-3, "{}° {}: {err} m", articulation, t.name());
         }

@@ -1,0 +1,59 @@
+//! `chassis-sim run`: one scenario, headless, results into a folder.
+
+use anyhow::Context;
+use sim::scenario::{Limits, Scenario};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Scenario file (TOML); the paper's 30° articulation at 9 m/s on the 30° slope when left out.
+    scenario: Option<PathBuf>,
+    /// Output folder for timeseries.csv, summary.json and the resolved scenario.toml.
+    #[arg(long, default_value = "out")]
+    out: PathBuf,
+    /// Override a scenario key, as KEY.PATH=VALUE (TOML syntax for the value).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
+}
+
+pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
+    let scenario = match &args.scenario {
+        Some(path) => Scenario::load(path, &args.set)?,
+        None => Scenario::load_default(&args.set)?,
+    };
+    let chassis = super::load_chassis(scenario.chassis.as_deref())?;
+    let (lo, hi) = chassis.waist_axes()[0].range_deg();
+    if let Err(problems) = scenario.validate_with(&Limits {
+        articulation_limit_deg: hi.min(-lo),
+    }) {
+        let list: Vec<String> = problems.iter().map(|p| format!("  - {p}")).collect();
+        anyhow::bail!(
+            "the scenario does not fit the chassis {}:\n{}",
+            chassis.source(),
+            list.join("\n")
+        );
+    }
+    let base = args
+        .scenario
+        .as_ref()
+        .and_then(|p| p.parent().map(PathBuf::from))
+        .unwrap_or_else(|| PathBuf::from("."));
+    let controller = scenario
+        .controller
+        .build(&base)
+        .context("building the controller")?;
+    let summary = sim::run::run(&scenario, &chassis, controller, &args.out)?;
+    let json = serde_json::to_string_pretty(&summary)?;
+    println!("{json}");
+    Ok(match summary.status {
+        sim::metrics::Status::Completed => ExitCode::SUCCESS,
+        _ => {
+            eprintln!(
+                "error: the run failed: {}",
+                summary.failure.unwrap_or_default()
+            );
+            ExitCode::from(2)
+        }
+    })
+}
