@@ -160,31 +160,35 @@ impl Summary {
         rollover: Option<&RolloverEvent>,
     ) {
         let t = m.time_s;
-        track_min(
-            m.index_whole.index,
-            t,
-            &mut self.min_index,
-            &mut self.min_index_time_s,
-        );
-        track_min(
-            m.index_front.index,
-            t,
-            &mut self.min_index_front,
-            &mut self.min_index_front_time_s,
-        );
-        track_min(
-            m.index_rear.index,
-            t,
-            &mut self.min_index_rear,
-            &mut self.min_index_rear_time_s,
-        );
-        if let Some(p) = &m.polygon {
+        // The index minima stop at the rollover: past it the machine lies on its side and the
+        // index (tan of a tip angle beyond 90°) no longer describes its stability.
+        if !self.rollover {
             track_min(
-                p.edge.index,
+                m.index_whole.index,
                 t,
-                &mut self.min_index_polygon,
-                &mut self.min_index_polygon_time_s,
+                &mut self.min_index,
+                &mut self.min_index_time_s,
             );
+            track_min(
+                m.index_front.index,
+                t,
+                &mut self.min_index_front,
+                &mut self.min_index_front_time_s,
+            );
+            track_min(
+                m.index_rear.index,
+                t,
+                &mut self.min_index_rear,
+                &mut self.min_index_rear_time_s,
+            );
+            if let Some(p) = &m.polygon {
+                track_min(
+                    p.edge.index,
+                    t,
+                    &mut self.min_index_polygon,
+                    &mut self.min_index_polygon_time_s,
+                );
+            }
         }
         for ltr in [m.ltr, m.ltr_front, m.ltr_rear].into_iter().flatten() {
             track_max(ltr.abs(), &mut self.max_abs_ltr);

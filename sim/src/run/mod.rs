@@ -146,11 +146,13 @@ pub fn run(
                 .filter(|ty| ty.side == w.terrain.uphill_side())
                 .map(|ty| report.metrics.load_n[ty.index()])
                 .sum();
+            // Only once the table has started to turn: the machine lands at the start.
             if matches!(scenario.manoeuvre, Manoeuvre::TiltTable(_))
+                && tilt > 0.0
                 && tilt_liftoff_deg.is_none()
                 && uphill_load < 0.01 * weight
             {
-                tilt_liftoff_deg = Some(tilt.to_degrees());
+                tilt_liftoff_deg = Some(scenario.ground_tilt_rad(t + dt).to_degrees());
             }
             if matches!(scenario.manoeuvre, Manoeuvre::SteadyCircle(_))
                 && circle_liftoff.is_none()
