@@ -121,8 +121,8 @@ pub use controllers::ControllerConfig;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Timing {
-    /// Physics step, s. Default 1/400 s: at most the 1/240 s the engine notes recommend for this
-    /// vehicle, and unlike 1/240 it divides the 10 ms control and log periods (4 steps each).
+    /// Physics step, s. Default 1/400 s: finer than the 1/240 s at which ball tyres were seen to
+    /// roll cleanly, and unlike 1/240 it divides the 10 ms control and log periods (4 steps each).
     pub dt_s: f64,
     /// The engine's solver iterations per step, which are substeps in rapier (TGS-soft).
     pub solver_iterations: u32,

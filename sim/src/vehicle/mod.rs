@@ -3,8 +3,8 @@
 //! Every body of [`chassis_model::BodyId`] becomes a rigid body placed where the kinematics puts
 //! it; the joints are all impulse joints (maximal coordinates), because the cylinders close a
 //! loop at every leg (frame → barrel → rod → leg → frame), impulse joints write back the
-//! constraint impulses the cylinder forces are read from, and the engine notes measured this
-//! layout stable for the vehicle. The joints:
+//! constraint impulses the cylinder forces are read from, and a multibody tree with impulse
+//! loop closures, tried on the parked machine, diverged and ran ten times slower. The joints:
 //!
 //! - waist: one generic joint between the frames at W, linear axes locked, each rotation locked,
 //!   free with limits or driven, as the chassis description says (AngZ yaw, AngY pitch, AngX roll);
