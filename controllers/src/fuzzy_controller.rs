@@ -253,6 +253,14 @@ impl FuzzyController {
     fn error_and_rate(&mut self, obs: &Observation) -> (f64, f64) {
         let (r, y) = self.config.measurement.oriented(self.config.target, obs);
         let e = r - y;
+        // A sensor glitch (a non-finite index) must not poison the rate filter for the rest of
+        // the run: hold the last good values instead.
+        if !e.is_finite() {
+            return (
+                self.state.previous_error.unwrap_or(0.0),
+                self.state.error_rate,
+            );
+        }
         let dt = obs.dt_s;
         if let Some(prev) = self.state.previous_error
             && dt > 0.0
@@ -467,6 +475,18 @@ mod tests {
         assert!((ec - 1.0 / 3.0).abs() < 1e-9, "{ec}");
         c.reset();
         assert_eq!(c.state, FuzzyState::default());
+    }
+
+    /// Regression: one infinite index (a tilt axis the force runs along) made the error rate
+    /// NaN for the rest of a run, and the controller then commanded nothing.
+    #[test]
+    fn a_non_finite_index_does_not_poison_the_error_rate() {
+        let mut c = e_ec_controller();
+        c.update(&observation(0.5, Side::Left));
+        c.update(&observation(f64::INFINITY, Side::Left));
+        c.update(&observation(0.49, Side::Left));
+        assert!(c.state.error_rate.is_finite());
+        assert!(c.state.previous_error.is_some_and(f64::is_finite));
     }
 
     #[test]
