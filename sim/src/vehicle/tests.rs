@@ -139,5 +139,15 @@ fn physics_bodies_sit_where_the_product_of_exponentials_puts_them() {
             let err = (physics - poe).norm();
             assert!(err < 1e-3, "{}° {}: {err} m", articulation, t.name());
         }
+        // The physics cylinders are the paper's triangles (eqs 7-12) at the measured swings.
+        for id in chassis_model::CylinderId::ALL {
+            let (length, _) = sense::cylinder_length_rate(&p.world, &p.vehicle, id);
+            let triangle = p.chassis.mechanism(id.kind).length(measured.swing(id));
+            assert!(
+                (length - triangle).abs() < 1e-3,
+                "{}: {length} vs {triangle}",
+                id.name()
+            );
+        }
     }
 }
