@@ -195,9 +195,31 @@ fn targets(scenario: &Scenario, w: &World, t: f64, command: &Command) -> (f64, f
     if let Some(limit) = command.speed_limit_m_s {
         speed = speed.min(limit.max(0.0));
     }
-    let art = scenario.target_articulation_rad(t);
+    let mut art = scenario.target_articulation_rad(t);
+    if let Manoeuvre::DriveTurn(m) = &scenario.manoeuvre
+        && t < m.turn_start_s
+    {
+        art += contour_hold_rad(w);
+    }
     let tilt = scenario.ground_tilt_rad(t) - w.terrain.slope_rad();
     (speed, art, tilt)
+}
+
+/// Steering gain of the driver that holds the contour, rad of articulation per rad of heading
+/// error, and its authority.
+const CONTOUR_GAIN: f64 = 0.3;
+const CONTOUR_MAX_RAD: f64 = 0.035;
+
+/// The driver of a drive_turn until the turn: steer back to the contour (world x) when the
+/// rear frame's heading in the slope plane wanders, as a driver on the slope would. Without it
+/// any asymmetry (the cylinders levelling the frames, for one) steers the machine up or down
+/// the slope before the manoeuvre starts.
+fn contour_hold_rad(w: &World<'_>) -> f64 {
+    let rear = setup::pose_of(w, chassis_model::BodyId::RearFrame);
+    let forward = rear.rotation * Vector3::x();
+    let left_in_plane = w.terrain.ground_frame() * Vector3::y();
+    let heading = forward.dot(&left_in_plane).atan2(forward.x);
+    (-CONTOUR_GAIN * heading).clamp(-CONTOUR_MAX_RAD, CONTOUR_MAX_RAD)
 }
 
 /// Gravity for a table tilted `extra_rad` beyond the terrain's slope, towards its downhill side.
