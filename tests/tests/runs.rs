@@ -64,3 +64,43 @@ fn a_parked_run_writes_its_results_and_stays_upright() {
     assert_eq!(again.manoeuvre, s.manoeuvre);
     assert_eq!(again.terrain, s.terrain);
 }
+
+/// Contact quality at speed: once at a steady 9 m/s straight on level ground, every tyre keeps
+/// its load on at least 99 % of logged steps. (Rigid tyres unloaded a wheel on 44-68 % of
+/// steps at this speed; the radial tyre spring is what keeps them down.)
+#[test]
+fn at_a_steady_9_m_s_straight_every_wheel_stays_loaded() {
+    let paper = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios/paper/drive_turn_30deg_9ms.toml");
+    let s = Scenario::load(
+        paper,
+        &[
+            "terrain.slope_deg=0".into(),
+            "manoeuvre.articulation_deg=0".into(),
+            "manoeuvre.turn_start_s=11".into(),
+            "manoeuvre.duration_s=12".into(),
+        ],
+    )
+    .expect("scenario");
+    let summary = run(&s, "chassis_runs_straight9");
+    assert!(!summary.rollover);
+    let text = std::fs::read_to_string(std::env::temp_dir().join("chassis_runs_straight9/timeseries.csv")).expect("csv");
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    let col = |n: &str| header.iter().position(|h| *h == n).expect("column");
+    let (t, v) = (col("time_s"), col("speed_m_s"));
+    let loads: Vec<usize> = (1..=6).map(|k| col(&format!("load_w{k}_n"))).collect();
+    let threshold = s.rollover.liftoff_threshold_n;
+    let (mut steady, mut unloaded) = (0, 0);
+    for line in lines {
+        let r: Vec<f64> = line.split(',').map(|x| x.parse().unwrap_or(f64::NAN)).collect();
+        // The acceleration ends at 6 s. The load transfer it causes unloads the bogies' front
+        // tyres while the front frame pitches up on the free waist pitch (physics, and in the
+        // CSV); that oscillation takes about 2 s to die out, so steady driving starts at 8 s.
+        if r[t] >= 8.0 && r[v] > 8.5 {
+            steady += 1;
+            unloaded += usize::from(loads.iter().any(|&c| r[c] < threshold));
+        }
+    }
+    assert!(steady > 300, "only {steady} steady rows");
+    assert!(unloaded * 100 <= steady, "{unloaded} of {steady} steady steps had a wheel below {threshold} N");
+}
