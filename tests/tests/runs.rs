@@ -70,7 +70,8 @@ fn a_parked_run_writes_its_results_and_stays_upright() {
 /// steps at this speed; the radial tyre spring is what keeps them down.)
 #[test]
 fn at_a_steady_9_m_s_straight_every_wheel_stays_loaded() {
-    let paper = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios/paper/drive_turn_30deg_9ms.toml");
+    let paper = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../scenarios/paper/drive_turn_30deg_9ms.toml");
     let s = Scenario::load(
         paper,
         &[
@@ -83,7 +84,9 @@ fn at_a_steady_9_m_s_straight_every_wheel_stays_loaded() {
     .expect("scenario");
     let summary = run(&s, "chassis_runs_straight9");
     assert!(!summary.rollover);
-    let text = std::fs::read_to_string(std::env::temp_dir().join("chassis_runs_straight9/timeseries.csv")).expect("csv");
+    let text =
+        std::fs::read_to_string(std::env::temp_dir().join("chassis_runs_straight9/timeseries.csv"))
+            .expect("csv");
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().expect("header").split(',').collect();
     let col = |n: &str| header.iter().position(|h| *h == n).expect("column");
@@ -92,7 +95,10 @@ fn at_a_steady_9_m_s_straight_every_wheel_stays_loaded() {
     let threshold = s.rollover.liftoff_threshold_n;
     let (mut steady, mut unloaded) = (0, 0);
     for line in lines {
-        let r: Vec<f64> = line.split(',').map(|x| x.parse().unwrap_or(f64::NAN)).collect();
+        let r: Vec<f64> = line
+            .split(',')
+            .map(|x| x.parse().unwrap_or(f64::NAN))
+            .collect();
         // The acceleration ends at 6 s. The load transfer it causes unloads the bogies' front
         // tyres while the front frame pitches up on the free waist pitch (physics, and in the
         // CSV); that oscillation takes about 2 s to die out, so steady driving starts at 8 s.
@@ -102,5 +108,8 @@ fn at_a_steady_9_m_s_straight_every_wheel_stays_loaded() {
         }
     }
     assert!(steady > 300, "only {steady} steady rows");
-    assert!(unloaded * 100 <= steady, "{unloaded} of {steady} steady steps had a wheel below {threshold} N");
+    assert!(
+        unloaded * 100 <= steady,
+        "{unloaded} of {steady} steady steps had a wheel below {threshold} N"
+    );
 }
