@@ -6,21 +6,11 @@ use crate::fuzzy_controller::{FuzzyConfig, FuzzyController};
 use crate::none::NoControl;
 use crate::pid::{PidConfig, PidController};
 use serde::{Deserialize, Serialize};
-use std::fmt;
 use std::path::Path;
 
-/// One thing wrong with a controller configuration: the key path and what is wrong there.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Problem {
-    pub key: String,
-    pub message: String,
-}
-
-impl fmt::Display for Problem {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}: {}", self.key, self.message)
-    }
-}
+/// One thing wrong with a controller configuration: the key path and what is wrong there (the
+/// same type the chassis description reports its problems with).
+pub use chassis_model::Problem;
 
 /// Why a controller could not be built.
 #[derive(Debug, thiserror::Error)]
