@@ -138,3 +138,24 @@ fn a_cylinder_asked_to_push_past_its_pressure_limit_stalls() {
         .get(CylinderId::new(LegKind::Rear, Side::Right));
     assert!(sat.force > 0, "no force saturation reported");
 }
+
+/// A controller gone wrong (a NaN rate) closes that cylinder's valve rather than poisoning the
+/// physics: the run completes and the cylinder holds like its neighbours.
+#[test]
+fn a_non_finite_command_closes_the_valve() {
+    let chassis = Chassis::default_asset().expect("chassis");
+    let mut cmd = Command::hold();
+    cmd.set(
+        CylinderId::new(LegKind::Front, Side::Left),
+        CylinderCommand::Rate { m_s: f64::NAN },
+    );
+    let (summary, rows, header) = run(&park(2.0), &chassis, cmd, "chassis_hyd_nan");
+    assert_eq!(summary.status, sim::metrics::Status::Completed);
+    let c = column(&header, "cyl_front_left_length_m");
+    let first = rows.iter().position(|r| r[0] >= 1.0).expect("rows");
+    let drift = (rows[rows.len() - 1][c] - rows[first][c]).abs();
+    assert!(
+        drift < 1e-3,
+        "the cylinder moved {drift} m on a NaN command"
+    );
+}

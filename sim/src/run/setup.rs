@@ -211,3 +211,21 @@ fn placement(chassis: &Chassis, terrain: &Terrain, pose: &Pose) -> Isometry3<f64
 pub(crate) fn pose_of(w: &World<'_>, id: BodyId) -> Isometry3<f64> {
     sense::body_pose(&w.physics, &w.vehicle, id)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A non-finite body is reported with its name, so a diverging run can say where it broke.
+    #[test]
+    fn divergence_names_the_first_bad_body() {
+        let scenario = Scenario::default_embedded();
+        let chassis = Chassis::default_asset().expect("chassis");
+        let mut w = World::new(&scenario, &chassis, &ContactModel::default()).expect("world");
+        assert_eq!(w.divergence(), None);
+        let h = w.vehicle.body(BodyId::Leg(CylinderId::ALL[3]));
+        w.physics.bodies[h].set_linvel(Vector::new(f32::NAN, 0.0, 0.0), true);
+        let report = w.divergence().expect("diverged");
+        assert!(report.contains("leg_front_right"), "{report}");
+    }
+}
