@@ -154,11 +154,24 @@ pub fn run(
             {
                 tilt_liftoff_deg = Some(scenario.ground_tilt_rad(t + dt).to_degrees());
             }
-            if matches!(scenario.manoeuvre, Manoeuvre::SteadyCircle(_))
+            // The circle's lift-off is the whole inner side's, as on the tilt table: one tyre
+            // of an indeterminate six-wheel support unloads long before the machine tips.
+            if let Manoeuvre::SteadyCircle(m) = &scenario.manoeuvre
                 && circle_liftoff.is_none()
-                && !report.liftoffs.is_empty()
             {
-                circle_liftoff = Some(report.metrics.speed_m_s);
+                let inner = if m.articulation_deg >= 0.0 {
+                    chassis_model::Side::Left
+                } else {
+                    chassis_model::Side::Right
+                };
+                let inner_load: f64 = Tyre::ALL
+                    .iter()
+                    .filter(|ty| ty.side == inner)
+                    .map(|ty| report.metrics.load_n[ty.index()])
+                    .sum();
+                if report.metrics.speed_m_s > 0.1 && inner_load < 0.01 * weight {
+                    circle_liftoff = Some(report.metrics.speed_m_s);
+                }
             }
         }
     }
