@@ -3,11 +3,21 @@
 use std::fmt;
 use std::path::PathBuf;
 
-/// One thing wrong with a chassis description: the key path and what is wrong there.
-#[derive(Debug, Clone, PartialEq)]
+/// One thing wrong with an input file (a chassis description, a scenario, a controller
+/// configuration): the dotted key path and what is wrong there.
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Problem {
     pub key: String,
     pub message: String,
+}
+
+impl Problem {
+    pub fn new(key: impl Into<String>, message: impl Into<String>) -> Self {
+        Self {
+            key: key.into(),
+            message: message.into(),
+        }
+    }
 }
 
 impl fmt::Display for Problem {
@@ -31,7 +41,7 @@ pub enum ChassisError {
         key: String,
         message: String,
     },
-    #[error("{file}: the chassis description is not valid:\n{}", list(.problems))]
+    #[error("{file}: the chassis description is not valid:\n{}", bullet_list(.problems))]
     Invalid {
         file: String,
         problems: Vec<Problem>,
@@ -48,7 +58,8 @@ impl ChassisError {
     }
 }
 
-fn list(problems: &[Problem]) -> String {
+/// Problems as an indented bullet list, one per line, for error messages.
+pub fn bullet_list(problems: &[Problem]) -> String {
     problems
         .iter()
         .map(|p| format!("  - {p}"))

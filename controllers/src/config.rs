@@ -15,7 +15,7 @@ pub use chassis_model::Problem;
 /// Why a controller could not be built.
 #[derive(Debug, thiserror::Error)]
 pub enum ControllerError {
-    #[error("the controller configuration is not valid:\n{}", list(.0))]
+    #[error("the controller configuration is not valid:\n{}", chassis_model::error::bullet_list(.0))]
     Invalid(Vec<Problem>),
     /// The rule base could not be read; the error names the file.
     #[error(transparent)]
@@ -30,14 +30,6 @@ impl ControllerError {
             ControllerError::RuleBase(_) => &[],
         }
     }
-}
-
-fn list(problems: &[Problem]) -> String {
-    problems
-        .iter()
-        .map(|p| format!("  - {p}"))
-        .collect::<Vec<_>>()
-        .join("\n")
 }
 
 /// The scenario's `[controller]` table. Every field has a default in code; unknown keys are

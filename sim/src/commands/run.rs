@@ -27,11 +27,10 @@ pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
     if let Err(problems) = scenario.validate_with(&Limits {
         articulation_limit_deg: hi.min(-lo),
     }) {
-        let list: Vec<String> = problems.iter().map(|p| format!("  - {p}")).collect();
         anyhow::bail!(
             "the scenario does not fit the chassis {}:\n{}",
             chassis.source(),
-            list.join("\n")
+            chassis_model::error::bullet_list(&problems)
         );
     }
     let base = args

@@ -1,30 +1,8 @@
 //! The scenario's typed error: every message names the file, and where it can the key path.
 
-use std::fmt;
-
-/// One thing wrong with a scenario, at one key path (`manoeuvre.speed_m_s`).
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Problem {
-    /// Dotted key path into the scenario, as a user would write it in `--set`.
-    pub key: String,
-    /// What is wrong, in words.
-    pub message: String,
-}
-
-impl Problem {
-    pub fn new(key: impl Into<String>, message: impl Into<String>) -> Self {
-        Self {
-            key: key.into(),
-            message: message.into(),
-        }
-    }
-}
-
-impl fmt::Display for Problem {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}: {}", self.key, self.message)
-    }
-}
+/// One thing wrong with a scenario, at one key path (`manoeuvre.speed_m_s`): the same type
+/// the chassis description and the controller configuration report with.
+pub use chassis_model::Problem;
 
 /// Why a scenario could not be loaded. `file` is the scenario's name as the user gave it.
 #[derive(Debug, thiserror::Error)]
