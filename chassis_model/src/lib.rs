@@ -26,6 +26,9 @@ pub mod stability;
 pub mod steering;
 mod validate;
 
+/// Standard gravity, m/s², the value every analysis and run of the chassis uses.
+pub const GRAVITY_M_S2: f64 = 9.81;
+
 pub use cylinder::{CylinderRatings, SwingMechanism};
 pub use description::ChassisDescription;
 pub use error::{ChassisError, Problem};

@@ -118,6 +118,7 @@ struct Stance {
     config: Configuration,
     contacts: [Point3<f64>; 6],
     hull: Vec<usize>,
+    axles: AxleDistances,
     centre: Option<Point2<f64>>,
 }
 
@@ -132,6 +133,7 @@ impl Stance {
             config,
             contacts,
             hull,
+            axles,
             centre,
         }
     }
@@ -237,7 +239,7 @@ pub fn static_analysis(
                 let cm = stance.config.whole.cm();
                 ((o.x - cm.x).powi(2) + (o.y - cm.y).powi(2)).sqrt()
             });
-            let axles = AxleDistances::of(chassis, &pose);
+            let axles = stance.axles;
             StaticRow {
                 articulation_deg: deg,
                 turn,

@@ -4,7 +4,7 @@ use anyhow::{Context, bail};
 use chassis_model::stability::{
     edge_stability, energy_stability_margin, min_polygon_stability, support_polygon,
 };
-use chassis_model::{Chassis, CylinderId, Kinematics, LegKind, Pose, Side, Tyre};
+use chassis_model::{Chassis, CylinderId, GRAVITY_M_S2, Kinematics, LegKind, Pose, Side, Tyre};
 use nalgebra::{Point3, Vector3};
 use serde_json::json;
 use std::path::PathBuf;
@@ -12,7 +12,6 @@ use std::process::ExitCode;
 
 /// A tyre within this of the lowest contact counts as touching the ground.
 const CONTACT_TOLERANCE_M: f64 = 1e-3;
-const GRAVITY_M_S2: f64 = 9.81;
 
 #[derive(Debug, clap::Args)]
 pub struct Args {

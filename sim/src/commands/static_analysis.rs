@@ -64,7 +64,7 @@ pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
     let slope = SideSlope {
         slope_rad: args.slope_deg.to_radians(),
         uphill: args.uphill.into(),
-        gravity_m_s2: 9.81,
+        gravity_m_s2: chassis_model::GRAVITY_M_S2,
     };
     let turn = match args.turn {
         TurnArg::Uphill => TurnDirection::Uphill,

@@ -95,7 +95,7 @@ pub fn run(
     let steps = (scenario.duration_s() / dt).round() as u64;
     let control_every = ((scenario.timing.control_period_s / dt).round() as u64).max(1);
     let log_every = ((scenario.output.log_period_s / dt).round() as u64).max(1);
-    let weight = chassis.total_mass() * 9.81;
+    let weight = chassis.total_mass() * chassis_model::GRAVITY_M_S2;
     let mut command = Command::hold();
     let mut failure: Option<String> = None;
     let mut tilt_liftoff_deg = None;
@@ -141,11 +141,7 @@ pub fn run(
             let mut extra = vec![target_speed, target_art.to_degrees(), tilt.to_degrees()];
             extra.extend(controller.signal_values());
             log.write(&report.metrics, &extra)?;
-            let uphill_load: f64 = Tyre::ALL
-                .iter()
-                .filter(|ty| ty.side == w.terrain.uphill_side())
-                .map(|ty| report.metrics.load_n[ty.index()])
-                .sum();
+            let uphill_load = side_load_n(&report.metrics.load_n, w.terrain.uphill_side());
             // Only once the table has started to turn: the machine lands at the start.
             if matches!(scenario.manoeuvre, Manoeuvre::TiltTable(_))
                 && tilt > 0.0
@@ -164,11 +160,7 @@ pub fn run(
                 } else {
                     chassis_model::Side::Right
                 };
-                let inner_load: f64 = Tyre::ALL
-                    .iter()
-                    .filter(|ty| ty.side == inner)
-                    .map(|ty| report.metrics.load_n[ty.index()])
-                    .sum();
+                let inner_load = side_load_n(&report.metrics.load_n, inner);
                 if report.metrics.speed_m_s > 0.1 && inner_load < 0.01 * weight {
                     circle_liftoff = Some(report.metrics.speed_m_s);
                 }
@@ -190,6 +182,15 @@ pub fn run(
     }
     record::write_summary(&out_dir.join(record::SUMMARY_FILE), state.summary())?;
     Ok(state.summary().clone())
+}
+
+/// The load carried by one side's tyres, N.
+fn side_load_n(load_n: &[f64; 6], side: chassis_model::Side) -> f64 {
+    Tyre::ALL
+        .iter()
+        .filter(|ty| ty.side == side)
+        .map(|ty| load_n[ty.index()])
+        .sum()
 }
 
 /// Column names for controller signals: letters, digits and `_` only.
@@ -238,5 +239,5 @@ fn contour_hold_rad(w: &World<'_>) -> f64 {
 /// Gravity for a table tilted `extra_rad` beyond the terrain's slope, towards its downhill side.
 pub(crate) fn tilted_gravity(uphill_sign: f64, extra_rad: f64) -> Vector3<f64> {
     UnitQuaternion::from_axis_angle(&Vector3::x_axis(), -uphill_sign * extra_rad)
-        * Vector3::new(0.0, 0.0, -9.81)
+        * Vector3::new(0.0, 0.0, -chassis_model::GRAVITY_M_S2)
 }

@@ -18,10 +18,9 @@ pub fn take(w: &World<'_>, time_s: f64) -> Sample {
             load_n: sense::wheel_load_n(&w.physics, w.vehicle.wheel_colliders[t.index()]),
         }
     });
-    let groups = w.groups();
     let group = |i: usize| GroupSample {
-        mass_kg: groups[i].0,
-        cm_m: Point3::from(groups[i].1),
+        mass_kg: w.groups[i].mass_kg,
+        cm_m: Point3::from(w.groups[i].cm_m),
         cm_accel_m_s2: w.cm_accel[i],
     };
     let frame = |id: BodyId| {

@@ -27,9 +27,10 @@ pub struct World<'a> {
     /// The cylinders' servo targets, integrated from the hydraulic model's speeds.
     pub target_length_m: [f64; 6],
     pub last_force_n: [f64; 6],
-    /// Group CM velocities after the last step (whole, front, rear) and the mean CM
-    /// accelerations over it: the change of momentum per step is exactly the external force.
-    pub cm_velocity: [Vector3<f64>; 3],
+    /// Mass, CM and CM velocity of the whole machine, the front group and the rear group after
+    /// the last step, and the mean CM accelerations over it: the change of momentum per step is
+    /// exactly the external force.
+    pub groups: [Group; 3],
     pub cm_accel: [Vector3<f64>; 3],
 }
 
@@ -41,7 +42,7 @@ impl<'a> World<'a> {
     ) -> Result<Self, RunError> {
         let terrain = Terrain::from_section(&scenario.terrain, scenario.seed)?;
         let mut physics = PhysicsWorld::new();
-        physics.gravity = Vector::new(0.0, 0.0, -9.81);
+        physics.gravity = Vector::new(0.0, 0.0, -chassis_model::GRAVITY_M_S2 as f32);
         let p = &mut physics.integration_parameters;
         p.dt = scenario.timing.dt_s as f32;
         p.num_solver_iterations = scenario.timing.solver_iterations as usize;
@@ -66,6 +67,7 @@ impl<'a> World<'a> {
                 })
             })
             .collect::<Result<Vec<_>, _>>()?;
+        let groups = groups(&physics, &vehicle);
         Ok(Self {
             chassis,
             target_length_m: vehicle.assembly_length_m,
@@ -74,7 +76,7 @@ impl<'a> World<'a> {
             physics,
             vehicle,
             cylinders,
-            cm_velocity: [Vector3::zeros(); 3],
+            groups,
             cm_accel: [Vector3::zeros(); 3],
         })
     }
@@ -126,34 +128,13 @@ impl<'a> World<'a> {
         }
     }
 
-    /// Mass, CM and CM velocity of the whole machine, the front group and the rear group.
-    pub fn groups(&self) -> [(f64, Vector3<f64>, Vector3<f64>); 3] {
-        let mut sums = [(0.0, Vector3::zeros(), Vector3::zeros()); 3];
-        for (id, h) in &self.vehicle.bodies {
-            let b = &self.physics.bodies[*h];
-            let m = f64::from(b.mass());
-            let c = convert::to_vec(b.center_of_mass());
-            let v = convert::to_vec(b.linvel());
-            let slot = if id.frame() == chassis_model::FrameId::Front {
-                1
-            } else {
-                2
-            };
-            for i in [0, slot] {
-                sums[i].0 += m;
-                sums[i].1 += m * c;
-                sums[i].2 += m * v;
-            }
-        }
-        sums.map(|(m, c, v)| (m, c / m, v / m))
-    }
-
-    /// Book-keeping after each physics step: the CM accelerations.
+    /// Book-keeping after each physics step: the groups and their CM accelerations.
     pub fn after_step(&mut self, dt: f64) {
-        for (i, (_, _, v)) in self.groups().into_iter().enumerate() {
-            self.cm_accel[i] = (v - self.cm_velocity[i]) / dt;
-            self.cm_velocity[i] = v;
+        let now = groups(&self.physics, &self.vehicle);
+        for ((accel, new), old) in self.cm_accel.iter_mut().zip(&now).zip(&self.groups) {
+            *accel = (new.velocity_m_s - old.velocity_m_s) / dt;
         }
+        self.groups = now;
     }
 
     /// The first body whose state is not finite or has run away, if any, in model order.
@@ -175,6 +156,40 @@ impl<'a> World<'a> {
             })
         })
     }
+}
+
+/// A group of bodies summed: mass, CM and CM velocity, world.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Group {
+    pub mass_kg: f64,
+    pub cm_m: Vector3<f64>,
+    pub velocity_m_s: Vector3<f64>,
+}
+
+/// The whole machine, the front group and the rear group, in that order.
+fn groups(physics: &PhysicsWorld, vehicle: &Vehicle) -> [Group; 3] {
+    let mut sums = [(0.0, Vector3::zeros(), Vector3::zeros()); 3];
+    for (id, h) in &vehicle.bodies {
+        let b = &physics.bodies[*h];
+        let m = f64::from(b.mass());
+        let c = convert::to_vec(b.center_of_mass());
+        let v = convert::to_vec(b.linvel());
+        let slot = if id.frame() == chassis_model::FrameId::Front {
+            1
+        } else {
+            2
+        };
+        for i in [0, slot] {
+            sums[i].0 += m;
+            sums[i].1 += m * c;
+            sums[i].2 += m * v;
+        }
+    }
+    sums.map(|(m, c, v)| Group {
+        mass_kg: m,
+        cm_m: c / m,
+        velocity_m_s: v / m,
+    })
 }
 
 /// Where to put the rear frame so the machine stands on the ground just above it: aligned

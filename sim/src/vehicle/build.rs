@@ -72,12 +72,16 @@ pub struct Vehicle {
 
 impl Vehicle {
     pub fn body(&self, id: BodyId) -> RigidBodyHandle {
-        self.bodies
-            .iter()
-            .find(|(b, _)| *b == id)
-            .map(|(_, h)| *h)
-            .unwrap_or_else(|| unreachable!("every body is built"))
+        find_body(&self.bodies, id)
     }
+}
+
+fn find_body(bodies: &[(BodyId, RigidBodyHandle)], id: BodyId) -> RigidBodyHandle {
+    bodies
+        .iter()
+        .find(|(b, _)| *b == id)
+        .map(|(_, h)| *h)
+        .unwrap_or_else(|| unreachable!("every body is built"))
 }
 
 fn vehicle_groups() -> InteractionGroups {
@@ -135,13 +139,7 @@ pub fn build_vehicle(
             (*id, world.bodies.insert(b))
         })
         .collect();
-    let handle = |id: BodyId| {
-        bodies
-            .iter()
-            .find(|(b, _)| *b == id)
-            .map(|(_, h)| *h)
-            .unwrap_or_else(|| unreachable!("every body is built"))
-    };
+    let handle = |id: BodyId| find_body(&bodies, id);
     let local = |id: BodyId, p: Point3<f64>| convert::point(&(config.body(id).inverse() * p));
 
     let d = chassis.description();
