@@ -288,6 +288,7 @@ mod tests {
             min_dead_length_m: 0.2,
             barrel_mass_kg: 6.0,
             rod_mass_kg: 3.0,
+            hinge_armature_kg_m2: 0.0,
         });
         assert!((r.piston_area_m2 - 5.0265e-3).abs() < 1e-7);
         assert!((r.annulus_area_m2 - 2.6507e-3).abs() < 1e-7);

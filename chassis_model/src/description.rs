@@ -53,6 +53,13 @@ pub struct Wheel {
     pub inertia_kg_m2: [f64; 3],
     /// Tyre-ground Coulomb friction coefficient.
     pub friction: f64,
+    /// The tyre's radial spring and damper (N/m, N·s/m) and its travel before the rim
+    /// bottoms out (m).
+    pub radial_stiffness_n_m: f64,
+    pub radial_damping_n_s_m: f64,
+    pub radial_travel_m: f64,
+    /// The largest drive or brake torque of each wheel's motor, N·m.
+    pub max_torque_n_m: f64,
 }
 
 /// A rigid body with mass properties.
@@ -176,6 +183,9 @@ pub struct Hydraulics {
     pub min_dead_length_m: f64,
     pub barrel_mass_kg: f64,
     pub rod_mass_kg: f64,
+    /// Rotational inertia added about every leg hinge, kg·m² (an armature: the reflected
+    /// inertia of the drive, and the solver's conditioning of the light leg bodies).
+    pub hinge_armature_kg_m2: f64,
 }
 
 /// The assembly pose: the swing angles at which the machine is built and parked.

@@ -220,6 +220,47 @@ pub fn tilt_table_angle(
     edge_stability(p, q, inside, cm, &(-table_normal)).angle_rad
 }
 
+/// The table angle at which a rigid machine tips when the table (normal `table_normal` when
+/// level) turns about `tilt_axis` by the right-hand rule: the least angle at which gravity's
+/// line through the CM leaves the support polygon of `points`. For a table turning about one
+/// polygon edge this is `tilt_table_angle` of that edge; it also covers an articulated machine,
+/// whose critical edge is not parallel to the table's axis. Searched up to 80° (near 90°
+/// gravity lies in the table and the edge angles stop meaning tipping); `None` if the machine
+/// still stands there.
+pub fn tilt_table_tip_angle(
+    points: &[Point3<f64>],
+    cm: &Point3<f64>,
+    table_normal: &Vector3<f64>,
+    tilt_axis: &Vector3<f64>,
+) -> Option<f64> {
+    let hull = support_polygon(points, table_normal);
+    if hull.len() < 3 {
+        return None;
+    }
+    let axis = nalgebra::Unit::new_normalize(*tilt_axis);
+    // Gravity in the table's frame: the table turns by φ, so gravity turns by −φ relative to it.
+    let least = |phi: f64| {
+        let g = nalgebra::Rotation3::from_axis_angle(&axis, -phi) * (-table_normal);
+        min_polygon_stability(points, &hull, cm, &g).map_or(f64::NEG_INFINITY, |(_, _, e)| e.index)
+    };
+    let (mut lo, mut hi) = (0.0, 80f64.to_radians());
+    if least(lo) <= 0.0 {
+        return Some(0.0);
+    }
+    if least(hi) > 0.0 {
+        return None;
+    }
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if least(mid) > 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Some(0.5 * (lo + hi))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -338,5 +379,29 @@ mod tests {
         let cm = Point3::new(0.0, 0.0, 0.6);
         let phi = tilt_table_angle(&pts[3], &pts[1], &Point3::origin(), &cm, &Vector3::z());
         assert!((phi.to_degrees() - 40.53).abs() < 0.01);
+    }
+
+    #[test]
+    fn tilt_table_tip_angle_about_an_edge_is_atan_a_over_h_and_sees_a_skewed_polygon() {
+        let (a, h) = (0.513, 0.6);
+        let pts = rectangle(a, 0.8);
+        let cm = Point3::new(0.0, 0.0, h);
+        // Turning about +x lifts the +y side: the machine tips over the −y edge at atan(a/h).
+        let phi = tilt_table_tip_angle(&pts, &cm, &Vector3::z(), &Vector3::x()).expect("tips");
+        assert!((phi - (a / h).atan()).abs() < 1e-9, "{phi}");
+        // One contact of the −y edge moved inwards: the critical edge is skewed and nearer to
+        // the CM, so the machine tips earlier, but later than a table turning about that edge
+        // itself (only part of the turn about x tilts the machine towards it).
+        let mut skewed = pts.clone();
+        skewed[1].y = -0.3;
+        let phi2 = tilt_table_tip_angle(&skewed, &cm, &Vector3::z(), &Vector3::x()).expect("tips");
+        let edge = tilt_table_angle(
+            &skewed[1],
+            &skewed[3],
+            &Point3::origin(),
+            &cm,
+            &Vector3::z(),
+        );
+        assert!(phi2 < phi && phi2 > edge, "{phi2} vs {phi} and {edge}");
     }
 }

@@ -158,6 +158,10 @@ pub fn problems(d: &ChassisDescription) -> Vec<Problem> {
     }
     principal_moments(&mut c, "wheel.inertia_kg_m2", w.inertia_kg_m2);
     c.positive("wheel.friction", w.friction);
+    c.positive("wheel.radial_stiffness_n_m", w.radial_stiffness_n_m);
+    c.non_negative("wheel.radial_damping_n_s_m", w.radial_damping_n_s_m);
+    c.positive("wheel.radial_travel_m", w.radial_travel_m);
+    c.positive("wheel.max_torque_n_m", w.max_torque_n_m);
 
     for (key, m) in inertials(d) {
         c.inertial(key, m);
@@ -223,6 +227,7 @@ pub fn problems(d: &ChassisDescription) -> Vec<Problem> {
     c.non_negative("hydraulics.min_dead_length_m", h.min_dead_length_m);
     c.positive("hydraulics.barrel_mass_kg", h.barrel_mass_kg);
     c.positive("hydraulics.rod_mass_kg", h.rod_mass_kg);
+    c.non_negative("hydraulics.hinge_armature_kg_m2", h.hinge_armature_kg_m2);
 
     let p = &d.nominal_pose;
     for (key, v, lo, hi) in [

@@ -11,8 +11,8 @@
 //!   right side is downhill) for the whole machine and for each frame's group, each with its own
 //!   effective force f = m·(g − a);
 //! - the least stable edge of the support polygon of the loaded contacts (load at or above the
-//!   lift-off threshold), whole machine. With only two loaded contacts, or all loaded contacts on
-//!   one line, the polygon has collapsed to the line through the two extreme ones; the index is
+//!   lift-off threshold), whole machine. With only two loaded contacts, or all loaded contacts
+//!   within 5 cm of one line, the polygon has collapsed to the line through the two extreme ones; the index is
 //!   taken about that line with "inside" towards the centroid of all six contacts (where the
 //!   polygon was), so it reads how far past that line the machine is falling. With fewer than two
 //!   it is absent (NaN in the log);
@@ -154,6 +154,10 @@ pub struct Metrics {
     pub index_rear: EdgeStability,
     /// `None` with fewer than two loaded contacts.
     pub polygon: Option<PolygonStability>,
+    /// The polygon of all six contacts, loaded or not, under gravity alone (the CM's
+    /// acceleration left out): the geometric measure a tilt table reads, free of the
+    /// acceleration's noise and of which tyre happens to be below the lift-off threshold.
+    pub polygon_static: Option<PolygonStability>,
     /// `None` when nothing carries load.
     pub ltr: Option<f64>,
     pub ltr_front: Option<f64>,
@@ -184,12 +188,20 @@ pub fn evaluate(config: &MetricsConfig, s: &Sample) -> Metrics {
     };
     let unloaded = load_n.map(|f| f < config.liftoff_threshold_n);
     let n = &s.ground_normal;
+    let effective =
+        stability::effective_force(s.whole.mass_kg, &s.gravity_m_s2, &s.whole.cm_accel_m_s2);
     Metrics {
         time_s: s.time_s,
         index_whole: about_axis(&s.whole),
         index_front: about_axis(&s.front),
         index_rear: about_axis(&s.rear),
-        polygon: loaded_polygon(s, &contacts, &unloaded),
+        polygon: loaded_polygon(s, &contacts, &unloaded, &effective),
+        polygon_static: loaded_polygon(
+            s,
+            &contacts,
+            &[false; 6],
+            &(s.whole.mass_kg * s.gravity_m_s2),
+        ),
         ltr: ltr(&load_n, |_| true),
         ltr_front: ltr(&load_n, |t| t.frame() == FrameId::Front),
         ltr_rear: ltr(&load_n, |t| t.frame() == FrameId::Rear),
@@ -231,6 +243,7 @@ fn loaded_polygon(
     s: &Sample,
     contacts: &[Point3<f64>; 6],
     unloaded: &[bool; 6],
+    force: &Vector3<f64>,
 ) -> Option<PolygonStability> {
     let tyres: Vec<Tyre> = Tyre::ALL
         .into_iter()
@@ -238,18 +251,16 @@ fn loaded_polygon(
         .collect();
     let points: Vec<Point3<f64>> = tyres.iter().map(|t| contacts[t.index()]).collect();
     let hull = stability::support_polygon(&points, &s.ground_normal);
-    let force =
-        stability::effective_force(s.whole.mass_kg, &s.gravity_m_s2, &s.whole.cm_accel_m_s2);
     let (a, b, edge) = match hull.len() {
         0 | 1 => return None,
-        2 => {
-            let (a, b) = (hull[0], hull[1]);
+        _ if hull.len() == 2 || sliver(&points, &hull, &s.ground_normal).is_some() => {
+            let (a, b) = sliver(&points, &hull, &s.ground_normal).unwrap_or((hull[0], hull[1]));
             let inside = centroid(contacts);
             let e =
-                stability::edge_stability(&points[a], &points[b], &inside, &s.whole.cm_m, &force);
+                stability::edge_stability(&points[a], &points[b], &inside, &s.whole.cm_m, force);
             (a, b, e)
         }
-        _ => stability::min_polygon_stability(&points, &hull, &s.whole.cm_m, &force)?,
+        _ => stability::min_polygon_stability(&points, &hull, &s.whole.cm_m, force)?,
     };
     Some(PolygonStability {
         from: tyres[a],
@@ -257,6 +268,39 @@ fn loaded_polygon(
         edge,
         loaded: tyres.len(),
     })
+}
+
+/// A polygon narrower than this across its longest diagonal has collapsed to a line: the three
+/// downhill contacts of a machine tipping on its side are never exactly collinear, and the
+/// "inside" of a sliver's edges says nothing about which way the machine falls.
+const SLIVER_WIDTH_M: f64 = 0.05;
+
+/// The two extreme hull points, if every loaded contact lies within [`SLIVER_WIDTH_M`] of the
+/// line through them.
+fn sliver(points: &[Point3<f64>], hull: &[usize], normal: &Vector3<f64>) -> Option<(usize, usize)> {
+    let flat = |v: Vector3<f64>| v - normal * normal.dot(&v);
+    let mut best = (hull[0], hull[1], 0.0);
+    for (i, &a) in hull.iter().enumerate() {
+        for &b in &hull[i + 1..] {
+            let len = flat(points[b] - points[a]).norm();
+            if len > best.2 {
+                best = (a, b, len);
+            }
+        }
+    }
+    let (a, b, len) = best;
+    if len <= 0.0 {
+        return None;
+    }
+    let u = flat(points[b] - points[a]) / len;
+    let width = points
+        .iter()
+        .map(|p| {
+            let r = flat(p - points[a]);
+            (r - u * u.dot(&r)).norm()
+        })
+        .fold(0.0, f64::max);
+    (width < SLIVER_WIDTH_M).then_some((a, b))
 }
 
 /// What one logged step produced.

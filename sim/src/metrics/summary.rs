@@ -93,7 +93,12 @@ pub struct Summary {
     /// `failed` until the caller says otherwise, so an unfinished run never reads as complete.
     pub status: Status,
     pub failure: Option<String>,
+    /// Tilt table: the table angle at which the uphill side's load falls below 1 % of the weight.
     pub tilt_liftoff_deg: Option<f64>,
+    /// Tilt table: the table angle at which gravity's line through the CM leaves the polygon of
+    /// the six contacts (the static polygon index reaches 0), measured on the deformed machine:
+    /// the physics' tan φ = d/h.
+    pub tilt_tip_deg: Option<f64>,
     pub circle_liftoff_speed_m_s: Option<f64>,
     /// The time series' [`super::ResultHasher`] value, 16 hex digits.
     pub result_hash: Option<String>,
@@ -147,6 +152,7 @@ impl Summary {
             status: Status::Failed,
             failure: Some("the run did not finish".to_string()),
             tilt_liftoff_deg: None,
+            tilt_tip_deg: None,
             circle_liftoff_speed_m_s: None,
             result_hash: None,
         }

@@ -97,6 +97,7 @@ fn header_names_carry_units() {
         "index_front",
         "index_rear",
         "index_polygon_min",
+        "index_polygon_static",
         "polygon_edge_from_tyre",
         "polygon_edge_to_tyre",
         "loaded_wheel_count",

@@ -78,7 +78,7 @@ pub fn run(
         source,
     })?;
 
-    let model = ContactModel::default();
+    let model = ContactModel::for_chassis(chassis);
     let mut w = World::new(scenario, chassis, &model)?;
     let cfg = MetricsConfig::new(chassis, &scenario.rollover);
     let mut state = MetricsState::new(&cfg);
@@ -99,6 +99,8 @@ pub fn run(
     let mut command = Command::hold();
     let mut failure: Option<String> = None;
     let mut tilt_liftoff_deg = None;
+    let mut tilt_tip_deg = None;
+    let mut tip_time_s: Option<f64> = None;
     let mut circle_liftoff = None;
     let started = Instant::now();
     let mut done = 0;
@@ -150,8 +152,26 @@ pub fn run(
             {
                 tilt_liftoff_deg = Some(scenario.ground_tilt_rad(t + dt).to_degrees());
             }
+            // The geometric answer measured on the deformed machine: the CM's line of
+            // gravity leaves the polygon of the loaded contacts.
+            if matches!(scenario.manoeuvre, Manoeuvre::TiltTable(_))
+                && tilt > 0.0
+                && tilt_tip_deg.is_none()
+                && report
+                    .metrics
+                    .polygon_static
+                    .as_ref()
+                    .is_some_and(|p| p.edge.index <= 0.0)
+            {
+                tilt_tip_deg = Some(scenario.ground_tilt_rad(t + dt).to_degrees());
+                tip_time_s = Some(t + dt);
+            }
             // The circle's lift-off is the whole inner side's, as on the tilt table: one tyre
             // of an indeterminate six-wheel support unloads long before the machine tips.
+            // The table's experiment is over once the machine has tipped: stop shortly after.
+            if tip_time_s.is_some_and(|tip| t + dt >= tip + TILT_RUN_ON_S) {
+                break;
+            }
             if let Manoeuvre::SteadyCircle(m) = &scenario.manoeuvre
                 && circle_liftoff.is_none()
             {
@@ -175,6 +195,7 @@ pub fn run(
     summary.steps_per_s = Some(done as f64 / wall.max(1e-9));
     summary.realtime_factor = Some(done as f64 * dt / wall.max(1e-9));
     summary.tilt_liftoff_deg = tilt_liftoff_deg;
+    summary.tilt_tip_deg = tilt_tip_deg;
     summary.circle_liftoff_speed_m_s = circle_liftoff;
     match failure {
         Some(f) => summary.fail(f),
@@ -183,6 +204,10 @@ pub fn run(
     record::write_summary(&out_dir.join(record::SUMMARY_FILE), state.summary())?;
     Ok(state.summary().clone())
 }
+
+/// How long a tilt table runs on after the machine tipped, s (the start of the fall stays in
+/// the record).
+const TILT_RUN_ON_S: f64 = 0.5;
 
 /// The load carried by one side's tyres, N.
 fn side_load_n(load_n: &[f64; 6], side: chassis_model::Side) -> f64 {

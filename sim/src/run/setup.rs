@@ -48,6 +48,7 @@ impl<'a> World<'a> {
         p.num_solver_iterations = scenario.timing.solver_iterations as usize;
         p.warmstart_joints = true;
         p.num_internal_pgs_iterations = crate::vehicle::PGS_ITERATIONS;
+        p.friction_in_bias_pass = crate::vehicle::FRICTION_IN_BIAS_PASS;
         insert_ground(&terrain, &mut physics.bodies, &mut physics.colliders);
 
         let mut pose = Pose::nominal(chassis);
@@ -236,7 +237,8 @@ mod tests {
     fn divergence_names_the_first_bad_body() {
         let scenario = Scenario::default_embedded();
         let chassis = Chassis::default_asset().expect("chassis");
-        let mut w = World::new(&scenario, &chassis, &ContactModel::default()).expect("world");
+        let mut w =
+            World::new(&scenario, &chassis, &ContactModel::for_chassis(&chassis)).expect("world");
         assert_eq!(w.divergence(), None);
         let h = w.vehicle.body(BodyId::Leg(CylinderId::ALL[3]));
         w.physics.bodies[h].set_linvel(Vector::new(f32::NAN, 0.0, 0.0), true);

@@ -61,8 +61,8 @@ fn default_articulation_rate() -> f64 {
 }
 
 /// Parked on a plane whose tilt about the machine's long axis (x) grows slowly, from the
-/// terrain's `slope_deg` after `settle_s`, until `max_tilt_deg` (the step loop stops at
-/// lift-off).
+/// terrain's `slope_deg` after `settle_s`, until `max_tilt_deg` (the step loop stops half a
+/// second after the machine tips).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TiltTable {

@@ -9,7 +9,9 @@ use rapier3d::prelude::*;
 /// Collision group of the vehicle: its bodies never collide with each other.
 const VEHICLE: Group = Group::GROUP_1;
 
-/// Joint motor gains that make a driven joint behave as rigid as the engine allows.
+/// The engine-side model of the machine's drives and tyres: servo gains that make a driven
+/// joint as rigid as the engine allows (numerical choices), and the tyre and wheel-motor
+/// values, which are the chassis description's.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactModel {
     /// Cylinder position servo: N/m and N·s/m (the valve and oil column, stiff).
@@ -27,8 +29,9 @@ pub struct ContactModel {
     pub tyre_travel_m: f32,
 }
 
-impl Default for ContactModel {
-    fn default() -> Self {
+impl ContactModel {
+    pub fn for_chassis(chassis: &Chassis) -> Self {
+        let w = &chassis.description().wheel;
         Self {
             // The damping must stay well below k·dt: the engine turns (k, c) into an implicit
             // spring whose position correction shrinks as c/(k·dt) grows. With c = 5e5 the
@@ -38,15 +41,12 @@ impl Default for ContactModel {
             steering_stiffness_n_m_rad: 5.0e6,
             steering_damping_n_m_s_rad: 2.0e5,
             // A stiff speed servo: the wheel follows its target speed unless the torque limit
-            // binds. With a zero target it is the parking brake (creep about τ/c).
+            // binds. With a zero target it is the parking brake.
             drive_damping_n_m_s: 1.0e6,
-            // Assumed hydraulic wheel motor: 1 kN·m per wheel, 3.8 kN of traction each.
-            drive_max_torque_n_m: 1.0e3,
-            // Assumed tyre: 200 kN/m radially (8 mm under a sixth of the full load), damped near
-            // ζ = 0.3 for a 20 kg wheel on a sixth of the machine.
-            tyre_stiffness_n_m: 2.0e5,
-            tyre_damping_n_s_m: 4.0e3,
-            tyre_travel_m: 0.05,
+            drive_max_torque_n_m: w.max_torque_n_m as f32,
+            tyre_stiffness_n_m: w.radial_stiffness_n_m as f32,
+            tyre_damping_n_s_m: w.radial_damping_n_s_m as f32,
+            tyre_travel_m: w.radial_travel_m as f32,
         }
     }
 }
@@ -91,7 +91,7 @@ fn vehicle_groups() -> InteractionGroups {
 fn mass_properties(k: &Kinematics<'_>, chassis: &Chassis, body: BodyId) -> MassProperties {
     let d = chassis.description();
     let (mass, cm) = k.body_cm_local(body);
-    let inertia = match body {
+    let mut inertia = match body {
         BodyId::RearFrame => d.rear_frame.inertial.inertia_kg_m2,
         BodyId::FrontFrame => d.front_frame.inertial.inertia_kg_m2,
         BodyId::Leg(c) => match c.kind {
@@ -107,6 +107,10 @@ fn mass_properties(k: &Kinematics<'_>, chassis: &Chassis, body: BodyId) -> MassP
             [mass * 0.04 * 0.04, across, across]
         }
     };
+    if let BodyId::Leg(_) = body {
+        // The armature: every leg's hinge is its body's y axis.
+        inertia[1] += d.hydraulics.hinge_armature_kg_m2;
+    }
     MassProperties::new(
         convert::point(&cm),
         mass as f32,

@@ -28,5 +28,11 @@ pub use build::{ContactModel, Vehicle, build_vehicle};
 /// machine's creep on 30° from 12 mm/s to 3 mm/s for about a fifth more step time.
 pub const PGS_ITERATIONS: usize = 2;
 
+/// Solve tyre friction in the engine's position-correcting pass as well as in its velocity pass.
+/// By default friction sits out the correcting pass, so every joint correction may slide the
+/// tyres a little: parked on 30° that alone let the machine creep several mm/s. With it (and
+/// the legs' armature, see the chassis asset) the parked machine holds to about 0.2 mm/s.
+pub const FRICTION_IN_BIAS_PASS: bool = true;
+
 #[cfg(test)]
 mod tests;

@@ -24,6 +24,7 @@ fn park(slope_deg: f64, pose: impl FnOnce(&mut Pose)) -> Parked {
     world.integration_parameters.num_solver_iterations = 8;
     world.integration_parameters.warmstart_joints = true;
     world.integration_parameters.num_internal_pgs_iterations = super::PGS_ITERATIONS;
+    world.integration_parameters.friction_in_bias_pass = super::FRICTION_IN_BIAS_PASS;
     let terrain =
         crate::terrain::Terrain::plane(slope_deg, Side::Left, 0.8).expect("a valid plane");
     crate::terrain::insert_ground(&terrain, &mut world.bodies, &mut world.colliders);
@@ -42,7 +43,7 @@ fn park(slope_deg: f64, pose: impl FnOnce(&mut Pose)) -> Parked {
         &chassis,
         &p,
         &world_from_rear,
-        &ContactModel::default(),
+        &ContactModel::for_chassis(&chassis),
     );
     Parked {
         world,
@@ -92,12 +93,9 @@ fn parked_on_30_degrees_the_ground_carries_m_g_cos_slope_and_the_cylinders_hold(
     }
 }
 
-// Open: measured with this build, parked on 30° with the wheel servos at zero speed the rear
-// frame still moves 2.5-3 mm/s (mostly down the normal and along x) while load migrates from
-// tyre 2 to tyre 4; 12 mm/s with one PGS iteration per substep. The tyres slide rather than
-// roll (their spin is far below their travel over r).
+// Guards the legs' armature and friction in the correcting pass: without them the parked
+// machine crept 5-7 mm/s on 30° (load migrating from tyre 2 to tyre 4 as the waist folded).
 #[test]
-#[ignore = "open: parked machine creeps 2.5-3 mm/s, target 1 mm/s"]
 fn parked_on_30_degrees_with_brakes_the_machine_creeps_less_than_1_mm_s() {
     let mut p = park(30.0, |_| {});
     p.run(2.0);
