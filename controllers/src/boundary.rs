@@ -69,6 +69,9 @@ pub struct Observation {
     /// Per cylinder, in [`CylinderId`] order.
     pub cylinder_length_m: [f64; NUM_CYLINDERS],
     pub cylinder_rate_m_s: [f64; NUM_CYLINDERS],
+    /// Each leg's hinge angle (its encoder), in [`CylinderId`] order: the swing angle of the
+    /// chassis description, a larger swing raising the frame.
+    pub leg_swing_rad: [f64; NUM_CYLINDERS],
     /// Stroke limits, so a controller can plan within them.
     pub cylinder_min_length_m: [f64; NUM_CYLINDERS],
     pub cylinder_max_length_m: [f64; NUM_CYLINDERS],
@@ -96,6 +99,9 @@ pub enum CylinderCommand {
     Length { target_m: f64 },
     /// Move at this rate; positive extends.
     Rate { m_s: f64 },
+    /// Swing the leg to this hinge angle: the actuator stage turns it into a length through
+    /// the cylinder's mounting triangle.
+    Swing { target_rad: f64 },
 }
 
 /// A controller's output for one tick; the simulator holds it until the next tick.
@@ -133,6 +139,21 @@ impl Command {
                 CylinderId::new(g, uphill),
                 CylinderCommand::Rate { m_s: -u_m_s },
             );
+        }
+    }
+
+    /// Keeps each bogie ("人" leg) at the attitude it had against its front frame when
+    /// `neutral_swing_rad` was taken: the bogie's swing follows the front leg's the other way
+    /// (a bogie stands level on the front leg when the two swings add up to 90°), so raising or
+    /// lowering a front leg keeps both of its bogie's wheels on the ground. A differential
+    /// command on the bogie cylinders instead tilts the bogie and lifts one of its wheels.
+    pub fn level_bogies(&mut self, obs: &Observation, neutral_swing_rad: &[f64; NUM_CYLINDERS]) {
+        for side in [Side::Left, Side::Right] {
+            let front = CylinderId::new(LegKind::Front, side).index();
+            let bogie = CylinderId::new(LegKind::Bogie, side);
+            let target_rad = neutral_swing_rad[bogie.index()] + neutral_swing_rad[front]
+                - obs.leg_swing_rad[front];
+            self.set(bogie, CylinderCommand::Swing { target_rad });
         }
     }
 
@@ -194,6 +215,32 @@ mod tests {
             cmd.cylinder(CylinderId::new(LegKind::Bogie, Side::Right)),
             CylinderCommand::Rate { m_s: 0.05 }
         );
+        assert_eq!(
+            cmd.cylinder(CylinderId::new(LegKind::Front, Side::Left)),
+            CylinderCommand::Hold
+        );
+    }
+
+    #[test]
+    fn a_bogie_follows_its_front_leg_the_other_way() {
+        let neutral = [0.8, 0.8, 0.7, 0.7, 0.9, 0.9];
+        let mut obs = Observation {
+            leg_swing_rad: neutral,
+            ..Observation::default()
+        };
+        // The left front leg swings 0.05 rad further down, the right one 0.02 rad up.
+        obs.leg_swing_rad[2] += 0.05;
+        obs.leg_swing_rad[3] -= 0.02;
+        let mut cmd = Command::hold();
+        cmd.level_bogies(&obs, &neutral);
+        let target = |side| match cmd.cylinder(CylinderId::new(LegKind::Bogie, side)) {
+            CylinderCommand::Swing { target_rad } => target_rad,
+            other => panic!("{other:?}"),
+        };
+        assert!((target(Side::Left) - 0.85).abs() < 1e-12);
+        assert!((target(Side::Right) - 0.92).abs() < 1e-12);
+        // Front plus bogie stays what it was: the bogie keeps its attitude to the frame.
+        assert!((obs.leg_swing_rad[2] + target(Side::Left) - 1.6).abs() < 1e-12);
         assert_eq!(
             cmd.cylinder(CylinderId::new(LegKind::Front, Side::Left)),
             CylinderCommand::Hold

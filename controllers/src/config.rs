@@ -134,6 +134,13 @@ fn pid_problems(c: &PidConfig, prefix: &str) -> Vec<Problem> {
             bad("groups", format!("{g:?} is listed twice"));
         }
     }
+    if c.level_bogies && c.groups.contains(&crate::boundary::LegKind::Bogie) {
+        bad(
+            "groups",
+            "the bogie cylinders are levelled (level_bogies = true): drive them or level them, not both"
+                .to_string(),
+        );
+    }
     out
 }
 

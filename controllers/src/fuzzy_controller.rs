@@ -56,7 +56,7 @@ pub struct FuzzyOutput {
     pub output: String,
     #[serde(default)]
     pub drive: Drive,
-    /// For `drive = "cylinders"`; all three groups when left out.
+    /// For `drive = "cylinders"`; the rear and front legs when left out.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub groups: Option<Vec<LegKind>>,
     pub gain_m_s: f64,
@@ -64,7 +64,9 @@ pub struct FuzzyOutput {
 
 impl FuzzyOutput {
     pub fn groups(&self) -> Vec<LegKind> {
-        self.groups.clone().unwrap_or_else(|| LegKind::ALL.to_vec())
+        self.groups
+            .clone()
+            .unwrap_or_else(|| vec![LegKind::Rear, LegKind::Front])
     }
 }
 
@@ -81,6 +83,9 @@ pub struct FuzzyConfig {
     pub outputs: Vec<FuzzyOutput>,
     /// Time constant of the low-pass filter on `ec`; 0 for none.
     pub rate_filter_s: f64,
+    /// Keep each bogie at its attitude to the front frame while the front legs move
+    /// ([`Command::level_bogies`]); no output may then drive the bogie group.
+    pub level_bogies: bool,
 }
 
 impl Default for FuzzyConfig {
@@ -109,6 +114,7 @@ impl Default for FuzzyConfig {
                 gain_m_s: 0.1 / 3.0,
             }],
             rate_filter_s: 0.02,
+            level_bogies: true,
         }
     }
 }
@@ -190,6 +196,12 @@ impl FuzzyConfig {
                                 ),
                             );
                         }
+                        if g == LegKind::Bogie && self.level_bogies {
+                            bad(
+                                format!("{key}.groups"),
+                                "the bogie cylinders are levelled (level_bogies = true): drive them or level them, not both".into(),
+                            );
+                        }
                         driven.push(g);
                     }
                 }
@@ -210,6 +222,8 @@ impl FuzzyConfig {
 struct FuzzyState {
     previous_error: Option<f64>,
     error_rate: f64,
+    /// Swings at the first update after a reset: the bogies' levelled attitude.
+    neutral_swing_rad: Option<[f64; crate::boundary::NUM_CYLINDERS]>,
 }
 
 /// Mamdani fuzzy control of the cylinders from a rule base.
@@ -273,8 +287,15 @@ impl FuzzyController {
         (e, self.state.error_rate)
     }
 
-    fn command(&self, obs: &Observation, outputs: &[f64]) -> Command {
+    fn command(&mut self, obs: &Observation, outputs: &[f64]) -> Command {
         let mut cmd = Command::hold();
+        let neutral_swing = *self
+            .state
+            .neutral_swing_rad
+            .get_or_insert(obs.leg_swing_rad);
+        if self.config.level_bogies {
+            cmd.level_bogies(obs, &neutral_swing);
+        }
         for (o, &m) in self.config.outputs.iter().zip(&self.output_index) {
             let value = o.gain_m_s * outputs[m];
             match o.drive {
@@ -447,7 +468,12 @@ mod tests {
             rate(&cmd, CylinderId::new(LegKind::Rear, Side::Left)),
             -rate(&cmd, CylinderId::new(LegKind::Rear, Side::Right))
         );
-        assert!(rate(&cmd, CylinderId::new(LegKind::Bogie, Side::Right)) > 0.0);
+        // The bogies are levelled, not driven: with the front legs where they were at the
+        // first tick, each keeps its swing.
+        assert_eq!(
+            cmd.cylinder(CylinderId::new(LegKind::Bogie, Side::Right)),
+            CylinderCommand::Swing { target_rad: 0.0 }
+        );
         // The command is gain * the rule base's own output for the same inputs.
         let u = c.fis().eval(&[1.8, 0.0]).unwrap()[0];
         assert!(
@@ -490,9 +516,29 @@ mod tests {
     }
 
     #[test]
+    fn driving_the_bogies_while_levelling_them_is_refused() {
+        let config = FuzzyConfig {
+            rule_base: "anti_rollover_e_ec.toml".into(),
+            outputs: vec![FuzzyOutput {
+                output: "u".into(),
+                drive: Drive::Cylinders,
+                groups: Some(vec![LegKind::Rear, LegKind::Bogie]),
+                gain_m_s: 0.1,
+            }],
+            ..FuzzyConfig::default()
+        };
+        let problems = config.problems("controller");
+        assert_eq!(problems.len(), 1, "{problems:?}");
+        assert_eq!(problems[0].key, "controller.outputs[0].groups");
+        assert!(problems[0].message.contains("level_bogies"));
+    }
+
+    #[test]
     fn table2_controller_drives_groups_and_the_speed_limit() {
         let config = FuzzyConfig {
             rule_base: "table2_stability_level.toml".into(),
+            // SECOND drives the bogies itself.
+            level_bogies: false,
             inputs: vec![FuzzyInput {
                 signal: FuzzySignal::Measurement,
                 scale: 1.0,

@@ -165,6 +165,9 @@ pub struct PidConfig {
     pub output: OutputMode,
     /// The cylinder pairs the output drives.
     pub groups: Vec<LegKind>,
+    /// Keep each bogie at its attitude to the front frame while the front legs move
+    /// ([`Command::level_bogies`]); the bogie group cannot then be driven as well.
+    pub level_bogies: bool,
 }
 
 impl Default for PidConfig {
@@ -183,7 +186,9 @@ impl Default for PidConfig {
             output_max: 0.1,
             rate_limit_per_s: 1.0,
             output: OutputMode::RateMS,
-            groups: LegKind::ALL.to_vec(),
+            // The legs that raise or lower a side; the bogies follow their front legs.
+            groups: vec![LegKind::Rear, LegKind::Front],
+            level_bogies: true,
         }
     }
 }
@@ -211,6 +216,8 @@ pub struct PidController {
     last: PidStep,
     /// Lengths at the first update after a reset: the neutral of `length_m` output.
     neutral_m: Option<[f64; NUM_CYLINDERS]>,
+    /// Swings at the first update after a reset: the bogies' levelled attitude.
+    neutral_swing_rad: Option<[f64; NUM_CYLINDERS]>,
 }
 
 impl PidController {
@@ -222,6 +229,7 @@ impl PidController {
             config,
             last: PidStep::default(),
             neutral_m: None,
+            neutral_swing_rad: None,
         }
     }
 
@@ -238,6 +246,10 @@ impl Controller for PidController {
     fn update(&mut self, obs: &Observation) -> Command {
         let (r, y) = self.config.measurement.oriented(self.config.target, obs);
         let mut cmd = Command::hold();
+        let neutral_swing = *self.neutral_swing_rad.get_or_insert(obs.leg_swing_rad);
+        if self.config.level_bogies {
+            cmd.level_bogies(obs, &neutral_swing);
+        }
         if !y.is_finite() {
             // Nothing sensible to regulate on; hold rather than poison the state.
             return cmd;
@@ -260,6 +272,7 @@ impl Controller for PidController {
         self.pid.reset();
         self.last = PidStep::default();
         self.neutral_m = None;
+        self.neutral_swing_rad = None;
     }
 
     fn name(&self) -> &str {

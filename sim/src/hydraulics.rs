@@ -380,9 +380,29 @@ fn desired_speed_m_s(spec: &CylinderSpec, length_m: f64, command: &CylinderComma
         CylinderCommand::Hold => 0.0,
         CylinderCommand::Rate { m_s } => m_s,
         CylinderCommand::Length { target_m } => spec.servo_gain_per_s * (target_m - length_m),
+        // A swing target needs the mounting triangle, which the actuator stage resolves into a
+        // length before it gets here (`resolve_swing`); unresolved, the valve stays closed.
+        CylinderCommand::Swing { .. } => 0.0,
     };
     // A non-finite command is a controller bug; a closed valve is the safe reading of it.
     if v.is_finite() { v } else { 0.0 }
+}
+
+/// A swing command as the length the mounting triangle gives for it (eqs 7-12), the swing
+/// first clipped to the leg's range; every other command unchanged.
+pub fn resolve_swing(
+    mechanism: &chassis_model::SwingMechanism,
+    command: CylinderCommand,
+) -> CylinderCommand {
+    match command {
+        CylinderCommand::Swing { target_rad } if target_rad.is_finite() => {
+            let swing = target_rad.clamp(mechanism.swing_min_rad, mechanism.swing_max_rad);
+            CylinderCommand::Length {
+                target_m: mechanism.length(swing),
+            }
+        }
+        other => other,
+    }
 }
 
 /// Exact first-order lag over one step (zero time constant: no lag).
@@ -424,6 +444,37 @@ mod tests {
 
     fn spec() -> CylinderSpec {
         CylinderSpec::paper(0.50, 0.70)
+    }
+
+    #[test]
+    fn a_swing_target_becomes_the_mounting_triangles_length_within_the_swing_range() {
+        let chassis = chassis_model::Chassis::default_asset().expect("shipped chassis");
+        let m = chassis.mechanism(chassis_model::LegKind::Bogie);
+        let mid = 0.5 * (m.swing_min_rad + m.swing_max_rad);
+        assert_eq!(
+            resolve_swing(m, CylinderCommand::Swing { target_rad: mid }),
+            CylinderCommand::Length {
+                target_m: m.length(mid)
+            }
+        );
+        // Past the range: the stroke end that the range limit gives.
+        assert_eq!(
+            resolve_swing(m, CylinderCommand::Swing { target_rad: 3.0 }),
+            CylinderCommand::Length {
+                target_m: m.length(m.swing_max_rad)
+            }
+        );
+        // A non-finite target is left alone, and an unresolved swing closes the valve.
+        let nan = CylinderCommand::Swing {
+            target_rad: f64::NAN,
+        };
+        assert!(matches!(
+            resolve_swing(m, nan),
+            CylinderCommand::Swing { .. }
+        ));
+        assert_eq!(desired_speed_m_s(&spec(), 0.6, &nan), 0.0);
+        let rate = CylinderCommand::Rate { m_s: 0.05 };
+        assert_eq!(resolve_swing(m, rate), rate);
     }
 
     /// An ideal plant: the rod moves exactly at the target speed, force given.

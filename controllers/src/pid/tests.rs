@@ -204,11 +204,18 @@ fn static_tilt_below_target_with_uphill_left_extends_the_right_cylinders() {
     // side must rise: right cylinders extend, left ones retract, by the same rate.
     let mut c = PidController::new(PidConfig::default());
     let cmd = c.update(&tilted(0.2, Side::Left));
-    for g in LegKind::ALL {
+    for g in [LegKind::Rear, LegKind::Front] {
         let right = rate(&cmd, CylinderId::new(g, Side::Right));
         let left = rate(&cmd, CylinderId::new(g, Side::Left));
         assert!(right > 0.0, "{g:?} right: {right}");
         assert_eq!(left, -right);
+    }
+    // The bogies follow their front legs (which have not moved yet): each holds its swing.
+    for side in [Side::Left, Side::Right] {
+        assert_eq!(
+            cmd.cylinder(CylinderId::new(LegKind::Bogie, side)),
+            CylinderCommand::Swing { target_rad: 0.0 }
+        );
     }
     // First tick: P + one integral step, limited by the rate limit 1.0/s * 0.01 s = 0.01 m/s.
     assert_eq!(

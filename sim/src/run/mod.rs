@@ -1,6 +1,7 @@
 //! The step loop: one run of a scenario, from the world's construction to the written results.
 //!
 //! ```text
+//! before t = 0: settle (brakes on, cylinders holding, nothing logged or controlled)
 //! each step:   [control tick] sense -> controller.update(obs) -> hold the command
 //!              manoeuvre targets (speed, articulation, table tilt) -> actuate (hydraulics:
 //!              valve lag, flow, force and stroke limits) -> physics step -> finite check ->
@@ -105,7 +106,35 @@ pub fn run(
     let started = Instant::now();
     let mut done = 0;
 
+    // Settling before t = 0: brakes on, articulation at its starting target, cylinders holding.
+    let settle_steps = (scenario.timing.settle_s / dt).round() as u64;
+    for k in 0..settle_steps {
+        w.set_gravity_tilt(scenario.ground_tilt_rad(0.0) - w.terrain.slope_rad());
+        actuate::set_wheel_speed(&mut w.physics, &w.vehicle, &model, 0.0);
+        actuate::set_articulation(
+            &mut w.physics,
+            &w.vehicle,
+            &model,
+            scenario.target_articulation_rad(0.0),
+        );
+        w.actuate_cylinders(&Command::hold(), &model, dt);
+        w.physics.step();
+        if let Some(problem) = w.divergence() {
+            let into = (k + 1) as f64 * dt;
+            failure = Some(format!(
+                "diverged while settling, {into:.4} s into the {:.1} s before t = 0: {problem}",
+                scenario.timing.settle_s
+            ));
+            break;
+        }
+        w.observe_cylinders();
+        w.after_step(dt);
+    }
+
     for k in 0..steps {
+        if failure.is_some() {
+            break;
+        }
         let t = k as f64 * dt;
         if k % control_every == 0 {
             let s = sample::take(&w, t);

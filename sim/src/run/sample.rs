@@ -89,6 +89,7 @@ pub fn observation(w: &World<'_>, s: &Sample, m: &Metrics, control_period_s: f64
         index_rear: m.index_rear.index,
         cylinder_length_m: s.cylinders.map(|c| c.length_m),
         cylinder_rate_m_s: s.cylinders.map(|c| c.rate_m_s),
+        leg_swing_rad: crate::vehicle::sense::measured_pose(&w.physics, &w.vehicle).swing_rad,
         cylinder_min_length_m: strokes.map(|l| l.0),
         cylinder_max_length_m: strokes.map(|l| l.1),
         slope_rad: w.terrain.slope_rad(),

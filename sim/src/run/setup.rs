@@ -96,8 +96,10 @@ impl<'a> World<'a> {
     pub fn actuate_cylinders(&mut self, command: &Command, model: &ContactModel, dt: f64) {
         for id in CylinderId::ALL {
             let i = id.index();
-            let out = self.cylinders[i].step(&command.cylinder(id), dt);
-            let (lo, hi) = self.chassis.mechanism(id.kind).stroke_limits();
+            let mechanism = self.chassis.mechanism(id.kind);
+            let resolved = crate::hydraulics::resolve_swing(mechanism, command.cylinder(id));
+            let out = self.cylinders[i].step(&resolved, dt);
+            let (lo, hi) = mechanism.stroke_limits();
             self.target_length_m[i] =
                 (self.target_length_m[i] + out.target_speed_m_s * dt).clamp(lo, hi);
             let max_force = out.symmetric_max_force_n(self.last_force_n[i]);

@@ -128,6 +128,10 @@ pub struct Timing {
     pub solver_iterations: u32,
     /// Controller period, s; a whole number of physics steps.
     pub control_period_s: f64,
+    /// Time before t = 0 in which the machine, placed a millimetre above the ground, lands and
+    /// settles on its tyres with the brakes on and every cylinder holding. Nothing is logged,
+    /// the controller is not called and no event counts; the scenario's clock starts after it.
+    pub settle_s: f64,
 }
 
 impl Default for Timing {
@@ -136,6 +140,8 @@ impl Default for Timing {
             dt_s: 0.0025,
             solver_iterations: 4,
             control_period_s: 0.01,
+            // The landing's tyre bounce dies out in about 0.3 s (ζ ≈ 0.3 at 16 Hz).
+            settle_s: 0.5,
         }
     }
 }

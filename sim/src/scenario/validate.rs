@@ -122,6 +122,7 @@ pub(crate) fn validate(s: &Scenario, limits: &Limits) -> Result<(), Vec<Problem>
         c.fail("timing.solver_iterations", format!("{n} is outside 1..=64"));
     }
     c.multiple_of_dt("timing.control_period_s", s.timing.control_period_s, dt);
+    c.range("timing.settle_s", s.timing.settle_s, 0.0, 60.0);
     c.multiple_of_dt("output.log_period_s", s.output.log_period_s, dt);
     let r = &s.rollover;
     c.positive_at_most("rollover.roll_limit_deg", r.roll_limit_deg, 90.0);

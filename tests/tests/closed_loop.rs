@@ -1,0 +1,135 @@
+//! The controllers in the loop: the paper's controlled cases against the same cases left alone.
+//!
+//! The paper's 9 m/s turns on the 30° slope are far past what this chassis can take (its
+//! quasi-static bound there is about 2.9 m/s, `chassis-sim static`): every one of them rolls
+//! over, controlled or not, and the minimum index of a run that ends on its side says only how
+//! far the fall was followed. What control buys there is time: the rollover comes later. Where
+//! the machine is marginal (the same turn at 4 m/s) it is the margin itself: the controlled
+//! minimum index is higher. Both are checked; neither number is tuned for.
+
+use chassis_model::{Chassis, CylinderId};
+use sim::metrics::Summary;
+use sim::scenario::Scenario;
+use std::path::{Path, PathBuf};
+
+fn paper(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../scenarios/paper")
+        .join(name)
+}
+
+struct Run {
+    summary: Summary,
+    dir: PathBuf,
+}
+
+fn run(file: &str, sets: &[String], out: &str) -> Run {
+    let chassis = Chassis::default_asset().expect("shipped chassis");
+    let s = Scenario::load(paper(file), sets).expect("scenario");
+    let controller = s.controller.build(Path::new(".")).expect("controller");
+    let dir = std::env::temp_dir().join(out);
+    let summary = sim::run::run(&s, &chassis, controller, &dir).expect("the run starts");
+    assert_eq!(summary.status, sim::metrics::Status::Completed, "{file}");
+    Run { summary, dir }
+}
+
+/// Every logged cylinder length stays within its stroke and every force within the rating.
+fn assert_cylinders_within_limits(r: &Run) {
+    let chassis = Chassis::default_asset().expect("shipped chassis");
+    let ratings = chassis.ratings();
+    let mut reader =
+        csv::Reader::from_path(r.dir.join(sim::record::TIMESERIES_FILE)).expect("time series");
+    let header = reader.headers().expect("header").clone();
+    let column = |name: String| {
+        header
+            .iter()
+            .position(|h| h == name)
+            .unwrap_or_else(|| panic!("no column {name}"))
+    };
+    let columns: Vec<(CylinderId, usize, usize)> = CylinderId::ALL
+        .iter()
+        .map(|&id| {
+            (
+                id,
+                column(format!("cyl_{}_length_m", id.name())),
+                column(format!("cyl_{}_force_n", id.name())),
+            )
+        })
+        .collect();
+    for row in reader.records() {
+        let row = row.expect("row");
+        let value = |i: usize| row[i].parse::<f64>().expect("a number");
+        for &(id, length, force) in &columns {
+            let (lo, hi) = chassis.mechanism(id.kind).stroke_limits();
+            let (l, f) = (value(length), value(force));
+            // The end stops are stiff joint limits: a millimetre of overrun under load.
+            assert!(
+                l > lo - 1e-3 && l < hi + 1e-3,
+                "{}: {l} m outside {lo}..{hi}",
+                id.name()
+            );
+            assert!(
+                f <= ratings.max_push_n * 1.01 && -f <= ratings.max_pull_n * 1.01,
+                "{}: {f} N beyond the rating",
+                id.name()
+            );
+        }
+    }
+}
+
+/// The paper's four controlled cases at 9 m/s: each rolls over later than the same turn left
+/// alone, and no cylinder leaves its stroke or rating on the way.
+#[test]
+fn at_9_m_s_control_delays_the_rollover_within_the_cylinders_limits() {
+    for articulation in [25, 30] {
+        let open = run(
+            &format!("drive_turn_{articulation}deg_9ms.toml"),
+            &[],
+            &format!("chassis_closed_loop_{articulation}_none"),
+        );
+        let open_roll = open
+            .summary
+            .rollover_time_s
+            .expect("the open-loop case rolls over");
+        for controller in ["pid", "fuzzy"] {
+            let closed = run(
+                &format!("drive_turn_{articulation}deg_9ms_{controller}.toml"),
+                &[],
+                &format!("chassis_closed_loop_{articulation}_{controller}"),
+            );
+            let roll = closed.summary.rollover_time_s.unwrap_or(f64::INFINITY);
+            assert!(
+                roll > open_roll + 1.0,
+                "{articulation}° {controller}: rolled at {roll} s, open loop at {open_roll} s"
+            );
+            assert_cylinders_within_limits(&closed);
+        }
+    }
+}
+
+/// The same 30° turn at 4 m/s, where the machine is marginal: control raises the minimum
+/// index (whole machine) above the uncontrolled one.
+#[test]
+fn at_4_m_s_control_raises_the_minimum_index() {
+    let speed = vec!["manoeuvre.speed_m_s=4".to_string()];
+    let open = run(
+        "drive_turn_30deg_9ms.toml",
+        &speed,
+        "chassis_closed_loop_4_none",
+    );
+    let open_min = open.summary.min_index.expect("an index");
+    for controller in ["pid", "fuzzy"] {
+        let closed = run(
+            &format!("drive_turn_30deg_9ms_{controller}.toml"),
+            &speed,
+            &format!("chassis_closed_loop_4_{controller}"),
+        );
+        let min = closed.summary.min_index.expect("an index");
+        assert!(
+            min > open_min + 0.05,
+            "{controller}: min index {min} against {open_min} uncontrolled"
+        );
+        assert!(!closed.summary.rollover, "{controller} rolled over");
+        assert_cylinders_within_limits(&closed);
+    }
+}
