@@ -24,6 +24,8 @@ enum Command {
     Run(commands::run::Args),
     /// Steps per second and real-time factor of the reference scenario (median of runs).
     Bench(commands::bench::Args),
+    /// The time-step convergence check: a scenario at its step and at halvings of it.
+    Converge(commands::converge::Args),
     /// Wheel centres, tyre contacts, CMs and the paper's index for one pose, as JSON.
     Kinematics(commands::kinematics::Args),
     /// The paper's section 3 analysis: static index on a side slope and the quasi-static
@@ -38,6 +40,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Run(args) => commands::run::run(&args),
         Command::Bench(args) => commands::bench::run(&args),
+        Command::Converge(args) => commands::converge::run(&args),
         Command::Kinematics(args) => commands::kinematics::run(&args),
         Command::Static(args) => commands::static_analysis::run(&args),
         Command::FuzzyEval(args) => commands::fuzzy_eval::run(&args),

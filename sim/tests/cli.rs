@@ -199,3 +199,25 @@ fn a_bad_scenario_exits_2_and_leaves_earlier_results_alone() {
         "{\"earlier\": true}"
     );
 }
+
+/// The convergence check prints each figure at the step and at half of it, with the change.
+#[test]
+fn converge_compares_a_scenario_at_half_its_step() {
+    let o = chassis_sim(&[
+        "converge",
+        &repo("scenarios/examples/park.toml"),
+        "--set",
+        "manoeuvre.duration_s=0.5",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(
+        out.contains("dt 0.0025") && out.contains("dt 0.00125"),
+        "{out}"
+    );
+    let row = out
+        .lines()
+        .find(|l| l.starts_with("min_index "))
+        .unwrap_or_else(|| panic!("no min_index row in\n{out}"));
+    assert!(row.trim_end().ends_with('%'), "{row}");
+}

@@ -31,7 +31,9 @@ pub struct World<'a> {
     /// the last step, and the mean CM accelerations over it: the change of momentum per step is
     /// exactly the external force.
     pub groups: [Group; 3],
+    /// Those accelerations through the scenario's low-pass filter (`rollover.accel_filter_hz`).
     pub cm_accel: [Vector3<f64>; 3],
+    accel_filter_hz: f64,
 }
 
 impl<'a> World<'a> {
@@ -79,6 +81,7 @@ impl<'a> World<'a> {
             cylinders,
             groups,
             cm_accel: [Vector3::zeros(); 3],
+            accel_filter_hz: scenario.rollover.accel_filter_hz,
         })
     }
 
@@ -134,8 +137,19 @@ impl<'a> World<'a> {
     /// Book-keeping after each physics step: the groups and their CM accelerations.
     pub fn after_step(&mut self, dt: f64) {
         let now = groups(&self.physics, &self.vehicle);
+        let alpha = if self.accel_filter_hz > 0.0 {
+            let tau = 1.0 / (2.0 * std::f64::consts::PI * self.accel_filter_hz);
+            dt / (tau + dt)
+        } else {
+            1.0
+        };
         for ((accel, new), old) in self.cm_accel.iter_mut().zip(&now).zip(&self.groups) {
-            *accel = (new.velocity_m_s - old.velocity_m_s) / dt;
+            let raw = (new.velocity_m_s - old.velocity_m_s) / dt;
+            // Before the first step the engine has not computed the masses yet: no previous
+            // velocity, no acceleration.
+            if raw.iter().all(|x| x.is_finite()) {
+                *accel += alpha * (raw - *accel);
+            }
         }
         self.groups = now;
     }

@@ -170,6 +170,12 @@ pub struct Rollover {
     pub liftoff_threshold_n: f64,
     /// A wheel must stay unloaded this long to count as lifted off, s.
     pub liftoff_debounce_s: f64,
+    /// Cut-off of the first-order low-pass filter on the CM accelerations that enter the
+    /// indices' effective force m·(g − a), Hz; 0 for none. A wheel landing puts single-step
+    /// spikes of several g into a frame's CM acceleration, which the quasi-static index would
+    /// read as an instant of rollover; the manoeuvre itself (turn-in, roll, load transfer) is
+    /// slower than 2 Hz.
+    pub accel_filter_hz: f64,
 }
 
 impl Default for Rollover {
@@ -178,6 +184,7 @@ impl Default for Rollover {
             roll_limit_deg: 45.0,
             liftoff_threshold_n: 50.0,
             liftoff_debounce_s: 0.05,
+            accel_filter_hz: 5.0,
         }
     }
 }
