@@ -90,7 +90,7 @@ fn tilt_table(chassis: &Chassis, articulation_deg: f64) -> sim::metrics::Summary
 ///   measured on the physics bodies, against tan φ = d/h from the kinematics (40.04°; measured
 ///   40.02°: the tyres' deflection rolls the body and lowers the CM, and the two nearly cancel);
 /// - the lift-off as the summary defines it (uphill load below 1 % of the weight), against the
-///   statics of the same geometry for that threshold (39.32°; measured 39.22°). The uphill
+///   statics of the same geometry for that threshold (39.32°; measured 39.15°). The uphill
 ///   load falls linearly to zero at the tip angle, so the 1 % threshold comes 0.7° earlier.
 #[test]
 fn tilt_table_straight_tips_at_d_over_h() {
