@@ -10,6 +10,7 @@
 //! The tilt table turns gravity instead of the ground: for a table tilting at 0.25°/s the two
 //! are the same experiment, and the ground stays one fixed collider.
 
+mod observe;
 mod sample;
 mod setup;
 
@@ -23,6 +24,7 @@ use nalgebra::{UnitQuaternion, Vector3};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+pub use observe::{LogTick, NoObserver, ObserverError, RunObserver, RunStart};
 pub use setup::World;
 
 /// The files a run writes into its output folder.
@@ -54,6 +56,8 @@ pub enum RunError {
         #[source]
         source: std::io::Error,
     },
+    #[error("{0}")]
+    Observer(ObserverError),
 }
 
 /// The outcome of a run: its summary (also written as `summary.json`).
@@ -64,8 +68,19 @@ pub type Outcome = crate::metrics::Summary;
 pub fn run(
     scenario: &Scenario,
     chassis: &Chassis,
+    controller: Box<dyn Controller + Send>,
+    out_dir: &Path,
+) -> Result<Outcome, RunError> {
+    run_observed(scenario, chassis, controller, out_dir, &mut NoObserver)
+}
+
+/// [`run`], telling `observer` about the start, every logged step and the outcome.
+pub fn run_observed(
+    scenario: &Scenario,
+    chassis: &Chassis,
     mut controller: Box<dyn Controller + Send>,
     out_dir: &Path,
+    observer: &mut dyn RunObserver,
 ) -> Result<Outcome, RunError> {
     std::fs::create_dir_all(out_dir).map_err(|source| RunError::OutputDir {
         path: out_dir.to_path_buf(),
@@ -95,6 +110,14 @@ pub fn run(
     let steps = (scenario.duration_s() / dt).round() as u64;
     let control_every = ((scenario.timing.control_period_s / dt).round() as u64).max(1);
     let log_every = ((scenario.output.log_period_s / dt).round() as u64).max(1);
+    observer
+        .on_start(&RunStart {
+            scenario,
+            chassis,
+            terrain: &w.terrain,
+            columns: log.columns(),
+        })
+        .map_err(RunError::Observer)?;
     let weight = chassis.total_mass() * chassis_model::GRAVITY_M_S2;
     let mut command = Command::hold();
     let mut failure: Option<String> = None;
@@ -141,6 +164,9 @@ pub fn run(
             let mut extra = vec![target_speed, target_art.to_degrees(), tilt.to_degrees()];
             extra.extend(controller.signal_values());
             log.write(&report.metrics, &extra)?;
+            observer
+                .on_log_tick(&LogTick::new(t + dt, &s, &report, &extra, &w))
+                .map_err(RunError::Observer)?;
             let uphill_load = side_load_n(&report.metrics.load_n, w.terrain.uphill_side());
             // Only once the table has started to turn: the machine lands at the start.
             if matches!(scenario.manoeuvre, Manoeuvre::TiltTable(_))
@@ -181,6 +207,9 @@ pub fn run(
         None => summary.complete(),
     }
     record::write_summary(&out_dir.join(record::SUMMARY_FILE), state.summary())?;
+    observer
+        .on_finish(state.summary())
+        .map_err(RunError::Observer)?;
     Ok(state.summary().clone())
 }
 

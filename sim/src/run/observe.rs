@@ -1,0 +1,82 @@
+//! What the step loop tells an observer of the run (the viewer output, for one): the run's fixed
+//! description once, every logged step, and the outcome. Plain data and the world's body poses;
+//! no viewer type crosses this boundary.
+
+use super::setup::{World, pose_of};
+use crate::metrics::{Sample, StepReport, Summary};
+use crate::scenario::Scenario;
+use crate::terrain::Terrain;
+use chassis_model::{BodyId, Chassis};
+use nalgebra::Isometry3;
+
+/// Why an observer could not take a step's data. It stops the run like a failed CSV write.
+pub type ObserverError = Box<dyn std::error::Error + Send + Sync>;
+
+/// The fixed description of a run, given once before the first step.
+#[derive(Debug, Clone, Copy)]
+pub struct RunStart<'a> {
+    pub scenario: &'a Scenario,
+    pub chassis: &'a Chassis,
+    pub terrain: &'a Terrain,
+    /// The time series' column names (`timeseries.csv`'s header), in row order.
+    pub columns: &'a [String],
+}
+
+/// One logged step, as the time series has it.
+#[allow(missing_debug_implementations)] // the world has no Debug
+pub struct LogTick<'a> {
+    pub time_s: f64,
+    pub sample: &'a Sample,
+    pub report: &'a StepReport,
+    /// The row's values after the metric columns (targets, controller signals), in column order.
+    pub extra: &'a [f64],
+    world: &'a World<'a>,
+}
+
+impl<'a> LogTick<'a> {
+    pub(crate) fn new(
+        time_s: f64,
+        sample: &'a Sample,
+        report: &'a StepReport,
+        extra: &'a [f64],
+        world: &'a World<'a>,
+    ) -> Self {
+        Self {
+            time_s,
+            sample,
+            report,
+            extra,
+            world,
+        }
+    }
+
+    /// A body's world pose now.
+    pub fn pose(&self, id: BodyId) -> Isometry3<f64> {
+        pose_of(self.world, id)
+    }
+}
+
+/// Called by the step loop: [`Self::on_start`] once, [`Self::on_log_tick`] after each logged
+/// step's CSV row, [`Self::on_finish`] with the final summary (also for a run that diverged).
+/// A run that stops with an error calls no `on_finish`: an observer keeps what it has on drop.
+pub trait RunObserver {
+    fn on_start(&mut self, start: &RunStart<'_>) -> Result<(), ObserverError>;
+    fn on_log_tick(&mut self, tick: &LogTick<'_>) -> Result<(), ObserverError>;
+    fn on_finish(&mut self, summary: &Summary) -> Result<(), ObserverError>;
+}
+
+/// Observes nothing: a headless run.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct NoObserver;
+
+impl RunObserver for NoObserver {
+    fn on_start(&mut self, _: &RunStart<'_>) -> Result<(), ObserverError> {
+        Ok(())
+    }
+    fn on_log_tick(&mut self, _: &LogTick<'_>) -> Result<(), ObserverError> {
+        Ok(())
+    }
+    fn on_finish(&mut self, _: &Summary) -> Result<(), ObserverError> {
+        Ok(())
+    }
+}
