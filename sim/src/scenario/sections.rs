@@ -146,11 +146,17 @@ impl Default for Timing {
 pub struct Output {
     /// Logging period, s; a whole number of physics steps.
     pub log_period_s: f64,
+    /// Period of the 3D frames in a viewer recording (`run --rrd/--spawn/--connect`), s; rounded
+    /// to a whole number of logged steps, at least one. The time series keep `log_period_s`.
+    pub visual_period_s: f64,
 }
 
 impl Default for Output {
     fn default() -> Self {
-        Self { log_period_s: 0.01 }
+        Self {
+            log_period_s: 0.01,
+            visual_period_s: 0.02,
+        }
     }
 }
 

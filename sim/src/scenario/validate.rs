@@ -123,6 +123,7 @@ pub(crate) fn validate(s: &Scenario, limits: &Limits) -> Result<(), Vec<Problem>
     }
     c.multiple_of_dt("timing.control_period_s", s.timing.control_period_s, dt);
     c.multiple_of_dt("output.log_period_s", s.output.log_period_s, dt);
+    c.positive("output.visual_period_s", s.output.visual_period_s);
     let r = &s.rollover;
     c.positive_at_most("rollover.roll_limit_deg", r.roll_limit_deg, 90.0);
     c.non_negative("rollover.liftoff_threshold_n", r.liftoff_threshold_n);
