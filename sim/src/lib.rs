@@ -31,3 +31,4 @@ pub mod run;
 pub mod scenario;
 pub mod terrain;
 pub mod vehicle;
+pub mod visual;
