@@ -20,9 +20,11 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
-    /// Run a scenario headless: timeseries.csv, summary.json and the resolved scenario.toml.
+    /// Run a scenario headless: timeseries.csv, summary.json and the resolved scenario.toml;
+    /// with --rrd, --spawn or --connect also a Rerun recording of it.
     Run(commands::run::Args),
-    /// Steps per second and real-time factor of the reference scenario (median of runs).
+    /// Steps per second and real-time factor of the reference scenario (median of runs), and
+    /// with --recording the overhead of a viewer recording.
     Bench(commands::bench::Args),
     /// Wheel centres, tyre contacts, CMs and the paper's index for one pose, as JSON.
     Kinematics(commands::kinematics::Args),

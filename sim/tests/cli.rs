@@ -199,3 +199,70 @@ fn a_bad_scenario_exits_2_and_leaves_earlier_results_alone() {
         "{\"earlier\": true}"
     );
 }
+
+/// A recording target that cannot work (a file under a file, an address that is not one, a
+/// URL of the wrong kind) stops the run before it starts: exit 2, the mistake named, earlier
+/// results untouched.
+#[test]
+fn a_bad_recording_target_exits_2_and_leaves_earlier_results_alone() {
+    let out = std::env::temp_dir().join("chassis_sim_cli_rrd_keep");
+    std::fs::create_dir_all(&out).expect("dir");
+    std::fs::write(out.join("summary.json"), "{\"earlier\": true}").expect("write");
+    let blocker = out.join("not_a_folder");
+    std::fs::write(&blocker, "a file").expect("write");
+    let under_a_file = blocker.join("run.rrd");
+    for (flag, value, needle) in [
+        (
+            "--rrd",
+            under_a_file.to_str().expect("utf-8"),
+            "not_a_folder",
+        ),
+        ("--connect", "not a url", "not a url"),
+        (
+            "--connect",
+            "ftp://127.0.0.1:9876/proxy",
+            "ftp://127.0.0.1:9876/proxy",
+        ),
+    ] {
+        let o = chassis_sim(&[
+            "run",
+            &repo("scenarios/examples/park.toml"),
+            "--out",
+            out.to_str().expect("utf-8"),
+            flag,
+            value,
+        ]);
+        assert_eq!(o.status.code(), Some(2), "{flag} {value}");
+        assert!(
+            stderr(&o).contains(needle),
+            "{flag} {value}: {}",
+            stderr(&o)
+        );
+        assert!(!stderr(&o).contains("panicked"), "{}", stderr(&o));
+        assert_eq!(
+            std::fs::read_to_string(out.join("summary.json")).expect("kept"),
+            "{\"earlier\": true}"
+        );
+    }
+}
+
+#[test]
+fn run_with_rrd_writes_a_recording_beside_the_results() {
+    let out = std::env::temp_dir().join("chassis_sim_cli_rrd");
+    let _ = std::fs::remove_dir_all(&out);
+    let rrd = out.join("recordings").join("park.rrd");
+    let o = chassis_sim(&[
+        "run",
+        &repo("scenarios/examples/park.toml"),
+        "--out",
+        out.to_str().expect("utf-8"),
+        "--set",
+        "manoeuvre.duration_s=0.2",
+        "--rrd",
+        rrd.to_str().expect("utf-8"),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(out.join("timeseries.csv").is_file());
+    let bytes = std::fs::read(&rrd).expect("the recording");
+    assert!(bytes.starts_with(b"RRF2"), "not an .rrd file");
+}

@@ -15,6 +15,15 @@ pub struct Args {
     /// Override a scenario key, as KEY.PATH=VALUE (TOML syntax for the value).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     set: Vec<String>,
+    /// Save a Rerun recording of the run (3D scene, plots, events) to this .rrd file.
+    #[arg(long, value_name = "FILE")]
+    rrd: Option<PathBuf>,
+    /// Start the Rerun viewer (`rerun` on PATH) and stream the run to it live.
+    #[arg(long)]
+    spawn: bool,
+    /// Stream the run live to a running Rerun viewer, e.g. rerun+http://127.0.0.1:9876/proxy.
+    #[arg(long, value_name = "URL")]
+    connect: Option<String>,
 }
 
 pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
@@ -42,7 +51,25 @@ pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
         .controller
         .build(&base)
         .context("building the controller")?;
-    let summary = sim::run::run(&scenario, &chassis, controller, &args.out)?;
+    let targets = sim::visual::Targets {
+        rrd: args.rrd.clone(),
+        spawn: args.spawn,
+        connect: args.connect.clone(),
+    };
+    // Opened before the run writes anything: a bad path or address leaves earlier results be.
+    let summary = if targets.any() {
+        let id = sim::visual::recording_id(&scenario, &chassis);
+        let mut recorder =
+            sim::visual::Recorder::open(&targets, &id).context("the viewer recording")?;
+        let summary =
+            sim::run::run_observed(&scenario, &chassis, controller, &args.out, &mut recorder)?;
+        recorder
+            .close()
+            .context("the run finished, but its viewer recording did not")?;
+        summary
+    } else {
+        sim::run::run(&scenario, &chassis, controller, &args.out)?
+    };
     let json = serde_json::to_string_pretty(&summary)?;
     println!("{json}");
     Ok(match summary.status {
