@@ -67,7 +67,11 @@ pub(super) fn blueprint(groups: &[SeriesGroup]) -> Blueprint {
         ])
         .with_column_shares([3.0, 2.0]),
     )
-    .with_time_panel(TimePanel::new().with_timeline(paths::TIMELINE))
+    .with_time_panel(
+        TimePanel::new()
+            .with_timeline(paths::TIMELINE)
+            .with_state(PanelState::Collapsed),
+    )
     .with_blueprint_panel(BlueprintPanel::new().with_state(PanelState::Collapsed))
     .with_selection_panel(SelectionPanel::new().with_state(PanelState::Collapsed))
 }

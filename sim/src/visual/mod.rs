@@ -16,15 +16,17 @@
 //! - events as a text log (`events`): lift-offs, rollover, saturation setting in, the end
 //!   of the run and a divergence.
 //!
-//! Temporal data is collected and sent in columns about every simulated half second, and once
+//! Temporal data is collected and sent in columns about every two simulated seconds, and once
 //! more at the end (also when the recorder is dropped on an error), which keeps the cost of the
 //! recording small. The file's footer is written when the recorder is closed or dropped.
 //!
 //! Reproducible content: the recording id is a hash of the resolved scenario and the chassis
 //! description, and the `log_time`/`log_tick` timelines are off, so two recordings of the same
 //! run hold the same data. The bytes still differ: every row and chunk carries an id made
-//! from the wall clock and a random number (rerun's `RowId`/`ChunkId`), and the layout's store
-//! has random view ids. [`readback`] reads a recording back for comparisons.
+//! from the wall clock and a random number (rerun's `RowId`/`ChunkId`, `re_tuid`), and the
+//! layout's store, which the SDK builds itself from [`rerun::blueprint::Blueprint`], has random
+//! store, view and container ids and its own wall-clock `log_time`. [`readback`] reads a
+//! recording back for comparisons.
 
 mod layout;
 pub mod paths;
@@ -50,7 +52,7 @@ use shapes::{heightfield_mesh, leg_bars, patch_offset, plane_patch};
 pub const APPLICATION_ID: &str = "chassis-sim";
 
 /// Temporal data is sent after this much simulated time has been collected, s.
-const FLUSH_PERIOD_S: f64 = 0.5;
+const FLUSH_PERIOD_S: f64 = 2.0;
 
 /// A saturation flag that comes back within this time of its last report is not reported again.
 const SATURATION_QUIET_S: f64 = 1.0;

@@ -23,7 +23,7 @@ const BARREL_WALL_M: f64 = 0.012;
 
 /// A plane's patch: cells of this size, checkered, this many each way of its centre.
 pub(super) const PATCH_CELL_M: f64 = 1.0;
-const PATCH_HALF_CELLS: [i32; 2] = [7, 5];
+const PATCH_HALF_CELLS: [i32; 2] = [5, 4];
 /// The most samples a heightfield's mesh keeps each way; larger grids are thinned evenly.
 const MESH_MAX_SAMPLES: usize = 600;
 
