@@ -21,8 +21,11 @@ impl SeriesGroup {
     }
 }
 
+/// A plot's name and the test of which columns it takes.
+type Rule = (&'static str, fn(&str) -> bool);
+
 /// The plots, in the order the layout shows them, and which columns each takes.
-const RULES: &[(&str, fn(&str) -> bool)] = &[
+const RULES: &[Rule] = &[
     ("stability_index", |c| c.starts_with("index_")),
     ("ltr", |c| c == "ltr" || c.starts_with("ltr_")),
     ("wheel_load_n", |c| c.starts_with("load_w")),
