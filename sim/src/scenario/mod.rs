@@ -23,6 +23,7 @@
 //! ```
 
 mod error;
+mod expect;
 mod layering;
 mod manoeuvre;
 mod sections;
@@ -36,6 +37,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 pub use error::{Problem, ScenarioError};
+pub use expect::{Bound, Expect, FIGURES, Golden, RangeBound, Tolerance, figure};
 pub use manoeuvre::{DriveTurn, Manoeuvre, Park, SteadyCircle, TiltTable, Turn};
 pub use sections::{
     ControllerConfig, HeightfieldSource, HeightfieldTerrain, Output, PlaneTerrain, Rollover,
@@ -77,6 +79,9 @@ pub struct Scenario {
     pub output: Output,
     #[serde(default)]
     pub rollover: Rollover,
+    /// What the run must show, for `chassis-sim check`; `None` when the file has no `[expect]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub expect: Option<Expect>,
 }
 
 impl Scenario {
@@ -209,6 +214,12 @@ impl Scenario {
             match layering::resolve_path(&f.rule_base, base_dir) {
                 Ok(p) => f.rule_base = p,
                 Err(m) => problems.push(Problem::new("controller.rule_base", m)),
+            }
+        }
+        if let Some(g) = self.expect.as_mut().and_then(|e| e.golden.as_mut()) {
+            match layering::resolve_path(&g.file, base_dir) {
+                Ok(p) => g.file = p,
+                Err(m) => problems.push(Problem::new("expect.golden.file", m)),
             }
         }
         if problems.is_empty() {

@@ -128,6 +128,9 @@ pub(crate) fn validate(s: &Scenario, limits: &Limits) -> Result<(), Vec<Problem>
     c.positive_at_most("rollover.roll_limit_deg", r.roll_limit_deg, 90.0);
     c.non_negative("rollover.liftoff_threshold_n", r.liftoff_threshold_n);
     c.non_negative("rollover.liftoff_debounce_s", r.liftoff_debounce_s);
+    if let Some(e) = &s.expect {
+        e.check(s.output.log_period_s, &mut c.0);
+    }
     if c.0.is_empty() { Ok(()) } else { Err(c.0) }
 }
 
