@@ -14,6 +14,9 @@
 //! - [`record`]: the time-series CSV (units in the header, every value hashed) and the atomic
 //!   `summary.json`.
 //!
+//! [`check`] is the regression harness: it runs the scenarios that carry an `[expect]` table
+//! and reports which expectations hold.
+//!
 //! [`vehicle`] is the Rapier model of the machine: bodies placed by the kinematics, the joints,
 //! and reading joint angles and wheel loads back.
 //!
@@ -24,6 +27,7 @@
 //! assert_eq!(speed_at_start, 0.0);
 //! ```
 
+pub mod check;
 pub mod hydraulics;
 pub mod metrics;
 pub mod record;

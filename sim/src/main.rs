@@ -22,6 +22,8 @@ struct Cli {
 enum Command {
     /// Run a scenario headless: timeseries.csv, summary.json and the resolved scenario.toml.
     Run(commands::run::Args),
+    /// Run every scenario with an [expect] table; exit 0 all pass, 1 a failure, 2 bad input.
+    Check(commands::check::Args),
     /// Steps per second and real-time factor of the reference scenario (median of runs).
     Bench(commands::bench::Args),
     /// Wheel centres, tyre contacts, CMs and the paper's index for one pose, as JSON.
@@ -38,6 +40,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Run(args) => commands::run::run(&args),
         Command::Bench(args) => commands::bench::run(&args),
+        Command::Check(args) => commands::check::run(&args),
         Command::Kinematics(args) => commands::kinematics::run(&args),
         Command::Static(args) => commands::static_analysis::run(&args),
         Command::FuzzyEval(args) => commands::fuzzy_eval::run(&args),

@@ -199,3 +199,144 @@ fn a_bad_scenario_exits_2_and_leaves_earlier_results_alone() {
         "{\"earlier\": true}"
     );
 }
+
+/// A folder of tiny park scenarios for `check`, one per `(file, [expect] body)`.
+fn check_folder(name: &str, scenarios: &[(&str, &str)]) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("chassis_sim_cli_{name}_{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    for (file, expect) in scenarios {
+        let text = format!(
+            "name = \"{file}\"\n[manoeuvre]\ntype = \"park\"\nduration_s = 0.5\n[expect]\n{expect}\n"
+        );
+        std::fs::write(dir.join(file), text).expect("write scenario");
+    }
+    dir
+}
+
+fn check(dir: &std::path::Path, extra: &[&str]) -> Output {
+    let report = dir.join("report");
+    let mut args = vec![
+        "check",
+        dir.to_str().expect("utf-8 path"),
+        "--report",
+        report.to_str().expect("utf-8 path"),
+    ];
+    args.extend(extra);
+    chassis_sim(&args)
+}
+
+#[test]
+fn check_passes_a_passing_set_and_fails_naming_the_figure() {
+    let dir = check_folder(
+        "check",
+        &[
+            (
+                "a_holds.toml",
+                "rollover = false\nfirst_liftoff_s = \"none\"",
+            ),
+            ("b_ltr.toml", "max_abs_ltr = { lt = 0.99 }"),
+        ],
+    );
+    let o = check(&dir, &["--jobs", "2"]);
+    assert_eq!(o.status.code(), Some(0), "{}{}", stdout(&o), stderr(&o));
+    let text = stdout(&o);
+    assert!(
+        text.contains("pass ") && text.contains("a_holds.toml"),
+        "{text}"
+    );
+    let report = dir.join("report");
+    let json: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(report.join("check.json")).expect("check.json"),
+    )
+    .expect("JSON");
+    assert_eq!(json["passed"], 2);
+    let xml = std::fs::read_to_string(report.join("check.xml")).expect("check.xml");
+    assert!(
+        xml.contains("<testsuite ") && xml.contains("tests=\"2\" failures=\"0\""),
+        "{xml}"
+    );
+
+    // Standing still on the 30° slope the index is near 0.2: a bound above 10 cannot hold.
+    std::fs::write(
+        dir.join("c_index.toml"),
+        "name = \"c\"\n[manoeuvre]\ntype = \"park\"\nduration_s = 0.5\n[expect]\nmin_index = { gt = 10.0 }\n",
+    )
+    .expect("write");
+    let o = check(&dir, &[]);
+    assert_eq!(o.status.code(), Some(1), "{}{}", stdout(&o), stderr(&o));
+    let line = stdout(&o)
+        .lines()
+        .find(|l| l.contains("c_index.toml"))
+        .map(str::to_owned)
+        .expect("a line for the failing scenario");
+    assert!(
+        line.starts_with("FAIL") && line.contains("min_index = ") && line.contains("expected > 10"),
+        "{line}"
+    );
+    let xml = std::fs::read_to_string(dir.join("report/check.xml")).expect("check.xml");
+    assert!(xml.contains("<failure message=\"min_index = "), "{xml}");
+}
+
+#[test]
+fn check_exits_2_on_bad_input_and_keeps_the_earlier_report() {
+    let dir = check_folder("check_bad", &[("ok.toml", "rollover = false")]);
+    let o = check(&dir, &[]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let before = std::fs::read_to_string(dir.join("report/check.json")).expect("report");
+
+    std::fs::write(
+        dir.join("typo.toml"),
+        "name = \"t\"\n[manoeuvre]\ntype = \"park\"\nduration_s = 0.5\n[expect]\nmax_abs_ltr = { lt = 0.9 }\nmin_idex = { gt = 0.1 }\n",
+    )
+    .expect("write");
+    let o = check(&dir, &[]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = stderr(&o);
+    assert!(
+        err.contains("typo.toml") && err.contains("expect.min_idex: unknown key"),
+        "{err}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(dir.join("report/check.json")).expect("report"),
+        before,
+        "bad input must not touch the earlier report"
+    );
+    std::fs::remove_file(dir.join("typo.toml")).expect("remove");
+
+    // A golden file that is not a trace: the scenario cannot be checked.
+    std::fs::write(
+        dir.join("golden.toml"),
+        "name = \"g\"\n[manoeuvre]\ntype = \"park\"\nduration_s = 0.5\n[expect]\n\
+         golden = { file = \"g.golden.csv\", channels = [\"cm_z_m\"], every_s = 0.1, abs_tol = 1e-3 }\n",
+    )
+    .expect("write");
+    std::fs::write(dir.join("g.golden.csv"), "time_s,cm_z_m\n0.1,abc\n").expect("write");
+    let o = check(&dir, &[]);
+    assert_eq!(o.status.code(), Some(2), "{}", stdout(&o));
+    let text = stdout(&o);
+    assert!(
+        text.contains("ERROR") && text.contains("g.golden.csv:2: a value is not a number"),
+        "{text}"
+    );
+
+    let o = chassis_sim(&["check", "/no/such/folder"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("/no/such/folder: no such file or folder"));
+}
+
+#[test]
+fn check_update_golden_says_which_file_it_rewrote() {
+    let dir = check_folder(
+        "check_golden",
+        &[(
+            "g.toml",
+            "golden = { file = \"g.golden.csv\", channels = [\"cm_z_m\"], every_s = 0.1, abs_tol = 1e-4 }",
+        )],
+    );
+    let o = check(&dir, &["--update-golden"]);
+    assert_eq!(o.status.code(), Some(0), "{}{}", stdout(&o), stderr(&o));
+    assert!(stdout(&o).contains("golden trace rewritten: ") && stdout(&o).contains("g.golden.csv"));
+    let o = check(&dir, &[]);
+    assert_eq!(o.status.code(), Some(0), "{}", stdout(&o));
+}

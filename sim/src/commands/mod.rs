@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 pub mod bench;
+pub mod check;
 pub mod fuzzy_eval;
 pub mod kinematics;
 pub mod run;
