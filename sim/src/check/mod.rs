@@ -288,7 +288,7 @@ pub fn run_all(scenarios: &[(PathBuf, Scenario)], opts: &Options) -> Report {
 }
 
 /// The folder of one scenario's run outputs: its path with separators made plain.
-fn run_dir(opts: &Options, file: &Path) -> PathBuf {
+pub fn run_dir(opts: &Options, file: &Path) -> PathBuf {
     let flat: String = file
         .display()
         .to_string()
@@ -338,7 +338,12 @@ pub fn check_one(file: &Path, scenario: &Scenario, opts: &Options) -> ScenarioOu
             if outcome.checks.iter().any(|c| !c.passed) {
                 outcome.verdict = Verdict::Fail;
             }
-            if let Some(g) = &expect.golden {
+            // A failed run's trace is neither compared nor ever written as the golden one.
+            if let Some(g) = expect
+                .golden
+                .as_ref()
+                .filter(|_| summary.status != Status::Failed)
+            {
                 match golden_step(file, g, &dir, opts.update_golden) {
                     Err(problem) => {
                         outcome.verdict = Verdict::Error;
