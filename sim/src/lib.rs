@@ -15,7 +15,8 @@
 //!   `summary.json`.
 //!
 //! [`check`] is the regression harness: it runs the scenarios that carry an `[expect]` table
-//! and reports which expectations hold.
+//! and reports which expectations hold; [`report`] runs the paper's cases and writes the
+//! comparison with the paper (markdown and PNG plots).
 //!
 //! [`vehicle`] is the Rapier model of the machine: bodies placed by the kinematics, the joints,
 //! and reading joint angles and wheel loads back.
@@ -31,6 +32,7 @@ pub mod check;
 pub mod hydraulics;
 pub mod metrics;
 pub mod record;
+pub mod report;
 pub mod run;
 pub mod scenario;
 pub mod terrain;

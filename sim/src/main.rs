@@ -24,6 +24,8 @@ enum Command {
     Run(commands::run::Args),
     /// Run every scenario with an [expect] table; exit 0 all pass, 1 a failure, 2 bad input.
     Check(commands::check::Args),
+    /// Run the paper's cases and write the comparison report (markdown and PNG plots).
+    Report(commands::report::Args),
     /// Steps per second and real-time factor of the reference scenario (median of runs).
     Bench(commands::bench::Args),
     /// Wheel centres, tyre contacts, CMs and the paper's index for one pose, as JSON.
@@ -41,6 +43,7 @@ fn main() -> ExitCode {
         Command::Run(args) => commands::run::run(&args),
         Command::Bench(args) => commands::bench::run(&args),
         Command::Check(args) => commands::check::run(&args),
+        Command::Report(args) => commands::report::run(&args),
         Command::Kinematics(args) => commands::kinematics::run(&args),
         Command::Static(args) => commands::static_analysis::run(&args),
         Command::FuzzyEval(args) => commands::fuzzy_eval::run(&args),

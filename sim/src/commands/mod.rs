@@ -4,6 +4,7 @@ pub mod bench;
 pub mod check;
 pub mod fuzzy_eval;
 pub mod kinematics;
+pub mod report;
 pub mod run;
 pub mod static_analysis;
 

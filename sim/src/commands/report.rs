@@ -1,0 +1,31 @@
+//! `chassis-sim report paper`: run the paper's cases and write the comparison report.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Which report: `paper`, the paper's manoeuvres against this model.
+    #[arg(value_parser = ["paper"])]
+    which: String,
+    /// Folder for README.md and the PNG figures.
+    #[arg(long, default_value = "docs/paper")]
+    out: PathBuf,
+    /// The folder of the paper's scenario files.
+    #[arg(long, default_value = "scenarios/paper")]
+    scenarios: PathBuf,
+    /// Scenarios run at once (default: one per core).
+    #[arg(long, short = 'j')]
+    jobs: Option<usize>,
+}
+
+pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
+    let jobs = args
+        .jobs
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from));
+    let runs = std::env::temp_dir().join(format!("chassis_sim_report_{}", std::process::id()));
+    let path = sim::report::paper(&args.scenarios, &args.out, &runs, jobs.max(1))?;
+    let _ = std::fs::remove_dir_all(&runs); // only the folder this command made
+    println!("{}", path.display());
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,123 @@
+//! Line plots as PNG files (plotters' bitmap backend). Text is drawn with a font embedded in the
+//! binary (`assets/fonts/DejaVuSans.ttf`, through ab_glyph), so nothing is needed from the system.
+
+use plotters::prelude::*;
+use std::path::Path;
+use std::sync::Once;
+
+/// The font's family name as plotters knows it once registered.
+const FONT: &str = "sans-serif";
+static FONT_BYTES: &[u8] = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");
+
+fn register_font() {
+    static ONCE: Once = Once::new();
+    ONCE.call_once(|| {
+        // The embedded file is a valid TrueType font; failing here is a bug.
+        let _ = plotters::style::register_font(FONT, FontStyle::Normal, FONT_BYTES);
+    });
+}
+
+/// One line: a label, a colour index and its points (t, value).
+#[derive(Debug, Clone)]
+pub struct Line {
+    pub label: String,
+    pub colour: usize,
+    pub dashed: bool,
+    pub points: Vec<(f64, f64)>,
+}
+
+/// One panel: title, axis labels, ranges, lines.
+#[derive(Debug, Clone)]
+pub struct Panel {
+    pub title: String,
+    pub y_label: String,
+    pub x_range: (f64, f64),
+    pub y_range: (f64, f64),
+    pub lines: Vec<Line>,
+    /// A horizontal reference line (the index's zero).
+    pub zero_line: bool,
+    /// Where the legend goes: the corner the lines leave free.
+    pub legend: SeriesLabelPosition,
+}
+
+const COLOURS: [RGBColor; 8] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(23, 190, 207),
+];
+
+/// Draw `panels` one above the other into a PNG of `width` pixels.
+pub fn draw(path: &Path, width: u32, panel_height: u32, panels: &[Panel]) -> Result<(), String> {
+    register_font();
+    let height = panel_height * panels.len() as u32;
+    let root = BitMapBackend::new(path, (width, height)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| format!("{e:?}"))?;
+    let areas = root.split_evenly((panels.len(), 1));
+    for (area, panel) in areas.iter().zip(panels) {
+        draw_panel(area, panel).map_err(|e| format!("{}: {e}", path.display()))?;
+    }
+    root.present()
+        .map_err(|e| format!("{}: {e:?}", path.display()))
+}
+
+fn draw_panel(
+    area: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>,
+    p: &Panel,
+) -> Result<(), String> {
+    let err = |e: DrawingAreaErrorKind<_>| format!("{e:?}");
+    let mut chart = ChartBuilder::on(area)
+        .caption(&p.title, (FONT, 20))
+        .margin(12)
+        .x_label_area_size(42)
+        .y_label_area_size(60)
+        .build_cartesian_2d(p.x_range.0..p.x_range.1, p.y_range.0..p.y_range.1)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("time, s")
+        .y_desc(&p.y_label)
+        .label_style((FONT, 14))
+        .axis_desc_style((FONT, 15))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()
+        .map_err(err)?;
+    if p.zero_line {
+        chart
+            .draw_series(LineSeries::new(
+                [(p.x_range.0, 0.0), (p.x_range.1, 0.0)],
+                BLACK.stroke_width(1),
+            ))
+            .map_err(err)?;
+    }
+    for line in &p.lines {
+        let colour = COLOURS[line.colour % COLOURS.len()];
+        let style = colour.stroke_width(2);
+        let clipped = line
+            .points
+            .iter()
+            .map(|&(t, v)| (t, v.clamp(p.y_range.0, p.y_range.1)));
+        let series = if line.dashed {
+            chart.draw_series(DashedLineSeries::new(clipped, 8, 5, style))
+        } else {
+            chart.draw_series(LineSeries::new(clipped, style))
+        }
+        .map_err(err)?;
+        series.label(line.label.clone()).legend(move |(x, y)| {
+            PathElement::new(vec![(x, y), (x + 22, y)], colour.stroke_width(2))
+        });
+    }
+    chart
+        .configure_series_labels()
+        .label_font((FONT, 14))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .position(p.legend.clone())
+        .draw()
+        .map_err(err)?;
+    Ok(())
+}
