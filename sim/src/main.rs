@@ -23,6 +23,10 @@ enum Command {
     /// Run a scenario headless: timeseries.csv, summary.json and the resolved scenario.toml;
     /// with --rrd, --spawn or --connect also a Rerun recording of it.
     Run(commands::run::Args),
+    /// Run every scenario with an [expect] table; exit 0 all pass, 1 a failure, 2 bad input.
+    Check(commands::check::Args),
+    /// Run the paper's cases and write the comparison report (markdown and PNG plots).
+    Report(commands::report::Args),
     /// Steps per second and real-time factor of the reference scenario (median of runs), and
     /// with --recording the overhead of a viewer recording.
     Bench(commands::bench::Args),
@@ -43,6 +47,8 @@ fn main() -> ExitCode {
         Command::Run(args) => commands::run::run(&args),
         Command::Bench(args) => commands::bench::run(&args),
         Command::Converge(args) => commands::converge::run(&args),
+        Command::Check(args) => commands::check::run(&args),
+        Command::Report(args) => commands::report::run(&args),
         Command::Kinematics(args) => commands::kinematics::run(&args),
         Command::Static(args) => commands::static_analysis::run(&args),
         Command::FuzzyEval(args) => commands::fuzzy_eval::run(&args),
