@@ -2,8 +2,9 @@
 
 use chassis_model::description::WaistAxis;
 use chassis_model::stability::{support_polygon, tilt_table_angle, tilt_table_tip_angle};
-use chassis_model::{Chassis, Kinematics, Pose, Side};
+use chassis_model::{Chassis, Kinematics, Pose, Side, Tyre};
 use nalgebra::{Point3, Vector3};
+use sim::run::{LogTick, ObserverError, RunObserver, RunStart};
 use sim::scenario::Scenario;
 use std::path::PathBuf;
 
@@ -66,6 +67,15 @@ fn straight_liftoff_deg(a: f64, h: f64, fraction: f64) -> f64 {
 
 /// Run the shipped tilt table (0.25°/s from 30°) on the rigid, grippy machine.
 fn tilt_table(chassis: &Chassis, articulation_deg: f64) -> sim::metrics::Summary {
+    tilt_table_observed(chassis, articulation_deg, &mut sim::run::NoObserver)
+}
+
+/// [`tilt_table`], telling `observer` about every logged step.
+fn tilt_table_observed(
+    chassis: &Chassis,
+    articulation_deg: f64,
+    observer: &mut dyn RunObserver,
+) -> sim::metrics::Summary {
     let path =
         PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios/examples/tilt_table.toml");
     let s = Scenario::load(
@@ -82,7 +92,7 @@ fn tilt_table(chassis: &Chassis, articulation_deg: f64) -> sim::metrics::Summary
         .build(std::path::Path::new("."))
         .expect("controller");
     let dir = std::env::temp_dir().join(format!("chassis_validation_tilt_{articulation_deg}"));
-    sim::run::run(&s, chassis, controller, &dir).expect("run")
+    sim::run::run_observed(&s, chassis, controller, &dir, observer).expect("run")
 }
 
 /// ISO 16333-style tilt table, straight machine. Two readings of the same run:
@@ -117,18 +127,24 @@ fn tilt_table_straight_tips_at_d_over_h() {
 }
 
 /// The same table with the waist articulated 20° either way: the front frame's yaw skews the
-/// downhill edge and moves the CM, and the tip angle should follow the kinematics' polygon.
-/// Open: the physics tips early, more so the more it is articulated (measured against the
-/// polygon: +5° 39.88/40.31, +10° 39.63/40.53, −10° 40.84/41.54, +20° 39.07/40.80, −20°
-/// 41.53/43.03). At +20° the roll starts to run away just after the uphill tyres lift, while the
-/// measured static index about the critical edge (tyres 6-4) is still +0.03 and tyre 2, inside
-/// that edge, still carries 1.5 kN: not a rotation about the edge. Stiffer tyres (2 MN/m) did
-/// not bring it closer. With tyre 4 left out of the polygon (its spring too soft to hold the
-/// machine about 2-6, as on the steady circle) the answer is 36.90° at +20° and 38.51° at +10°:
-/// the measured angles lie between the two, and at −20°, where tyre 4 is inside the 2-6 line
-/// and the two agree, the physics is still 1.5° early.
+/// downhill edge and moves the CM, and the tip angle should follow the kinematics' polygon. Open,
+/// and not for a drifting pose: the rigid polygon is the wrong oracle for this machine on its
+/// tyres. Measured on the logged bodies just before the tip: the waist holds its angle to 0.012°
+/// (pitch and roll 0), the legs theirs to 0.1°, and the kinematics at those measured joint angles
+/// give the nominal polygon's answer to 0.02°. The deformed geometry the physics holds just before
+/// the roll runs away (downhill tyres 11-17 mm in, the frames rolled 0.6-1.1° towards the downhill
+/// side) lowers it by only 0.15-0.25° (+20°: 40.58°, −20°: 42.87°, +10°: 40.37°). The physics tips
+/// at (measured/polygon) +5° 39.88/40.31, +10° 39.63/40.53, −10° 40.83/41.54, +20° 39.07/40.80,
+/// −20° 41.52/43.03, each 0.2-0.4° after the last uphill tyre's load reached zero (39.65°, 39.34°,
+/// 40.54°, 38.72°, 41.11°): the six-tyre support is indeterminate, the tyres' springs share the
+/// load, and on the three downhill tyres alone the machine cannot stand, so it rolls over as soon
+/// as the uphill side clears. The next test checks that against the tyres' statics. Left open
+/// there: with 2 MN/m tyres at +20° the uphill side still clears at 38.78° (the equal-spring answer
+/// does not depend on the stiffness) and the machine tips at 39.35°, 1.45° before the polygon,
+/// although tyre 4's k·l² (19 kN·m/rad) would then exceed m·g·h (5.7 kN·m/rad); the legs' and
+/// cylinders' own compliance, no longer small beside such tyres, was not measured.
 #[test]
-#[ignore = "open: the articulated machine tips 0.4-1.7° before the polygon's answer"]
+#[ignore = "open: on its tyres it tips when the uphill side clears, 0.4-1.7° before the polygon"]
 fn tilt_table_articulated_tips_where_the_polygon_says() {
     let chassis = rigid_grippy();
     for articulation in [20.0, -20.0] {
@@ -138,6 +154,168 @@ fn tilt_table_articulated_tips_where_the_polygon_says() {
         assert!(
             (tip - expected).abs() < 0.5,
             "{articulation}°: tipped at {tip}° against {expected}°"
+        );
+    }
+}
+
+/// The loads of six equal radial springs under a rigid machine on a table at `phi`, `None` once
+/// the loaded ones can no longer hold it (fewer than three, or in a line). The table frame: z its
+/// normal, x the axis it turns about, the left side rising. With equal springs and a structure
+/// much stiffer than the tyres, the loads are a linear function of the contact position over the
+/// loaded tyres, a + b·x + c·y, and their centre of pressure lies where gravity's line through
+/// the CM meets the table (friction acts in the table's plane: no moment about its lines). A
+/// spring that would pull leaves; one the plane would press into comes back. Stiffness and
+/// weight cancel from the answer.
+fn spring_bed_loads(contacts: &[Point3<f64>; 6], cm: &Point3<f64>, phi: f64) -> Option<[f64; 6]> {
+    let h = cm.z - contacts.iter().map(|c| c.z).sum::<f64>() / 6.0;
+    let centre = (cm.x, cm.y - h * phi.tan());
+    let mut loaded = [true; 6];
+    for _ in 0..24 {
+        let mut m = nalgebra::Matrix3::<f64>::zeros();
+        for (c, _) in contacts.iter().zip(loaded).filter(|(_, on)| *on) {
+            let r = Vector3::new(1.0, c.x, c.y);
+            m += r * r.transpose();
+        }
+        if m.determinant().abs() < 1e-9 {
+            return None;
+        }
+        let abc = m.lu().solve(&Vector3::new(1.0, centre.0, centre.1))?;
+        let load = contacts.map(|c| abc[0] + abc[1] * c.x + abc[2] * c.y);
+        let pulling = (0..6)
+            .filter(|&i| loaded[i] && load[i] < 0.0)
+            .min_by(|&a, &b| load[a].total_cmp(&load[b]));
+        let pressing = (0..6)
+            .filter(|&i| !loaded[i] && load[i] > 1e-12)
+            .max_by(|&a, &b| load[a].total_cmp(&load[b]));
+        match (pulling, pressing) {
+            (Some(i), _) => loaded[i] = false,
+            (None, Some(i)) => loaded[i] = true,
+            (None, None) => {
+                return Some(std::array::from_fn(
+                    |i| {
+                        if loaded[i] { load[i] } else { 0.0 }
+                    },
+                ));
+            }
+        }
+    }
+    None
+}
+
+/// The table angle at which that spring bed has no load left on the uphill tyres 1, 3, 5, for
+/// the nominal kinematic pose with the waist at `articulation_deg`.
+fn spring_bed_uphill_clear_deg(chassis: &Chassis, articulation_deg: f64) -> f64 {
+    let mut pose = Pose::nominal(chassis);
+    pose.articulation_rad = articulation_deg.to_radians();
+    let config = Kinematics::new(chassis).configuration(&pose);
+    let contacts = config.contacts(chassis.wheel_radius(), &Vector3::z());
+    let cm = config.whole.cm();
+    let uphill = Tyre::ALL.map(|t| t.side == Side::Left);
+    let held = |deg: f64| {
+        spring_bed_loads(&contacts, &cm, deg.to_radians())
+            .is_some_and(|l| (0..6).any(|i| uphill[i] && l[i] > 0.0))
+    };
+    let (mut lo, mut hi) = (0.0, 80.0);
+    assert!(held(lo) && !held(hi));
+    for _ in 0..50 {
+        let mid = 0.5 * (lo + hi);
+        if held(mid) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// What a tilt-table run held, logged step by step: the table angle, the tyre loads and the
+/// waist angle.
+#[derive(Debug)]
+struct TiltLog {
+    /// (table angle °, loads N, waist yaw rad).
+    ticks: Vec<(f64, [f64; 6], f64)>,
+}
+
+impl RunObserver for TiltLog {
+    fn on_start(&mut self, _: &RunStart<'_>) -> Result<(), ObserverError> {
+        Ok(())
+    }
+    fn on_log_tick(&mut self, tick: &LogTick<'_>) -> Result<(), ObserverError> {
+        let s = tick.sample;
+        let g = s.gravity_m_s2;
+        let table_deg = (-g.dot(&s.ground_normal) / g.norm()).acos().to_degrees();
+        self.ticks
+            .push((table_deg, s.tyres.map(|t| t.load_n), s.articulation_rad));
+        Ok(())
+    }
+    fn on_finish(&mut self, _: &sim::metrics::Summary) -> Result<(), ObserverError> {
+        Ok(())
+    }
+}
+
+/// The articulated machine on the table is a statically indeterminate six-tyre support, and its
+/// tyres (200 kN/m) are what share the load: the kinematics' polygon is the answer only for
+/// rigid contacts. With the tyres' statics on the kinematics' nominal geometry (the spring bed
+/// above: no free parameter) the uphill side clears at +20° 38.88°, −20° 41.43° (the polygon:
+/// 40.80°, 43.03°; straight, both give d/h). Then the machine stands on the three downhill
+/// tyres 2, 4, 6, nearly in a line: tyre 4 is 0.10 m off the 2-6 line, so its spring gives
+/// k·l² = 1.9 kN·m/rad about that line against the m·g·h = 5.7 kN·m/rad that tips it (as on the
+/// steady circle, whichever side of the line tyre 4 is on), and it rolls over as soon as the
+/// uphill side is clear. Measured: the uphill loads fall below 0.1 % of the weight at 38.66° and
+/// 41.06°, the tip detector fires at 39.07° and 41.52° (1.6-1.8 s later at 0.25°/s: the roll
+/// carrying the CM past the edge), the waist holds its angle to 0.012° and the legs theirs to
+/// 0.1° throughout.
+#[test]
+fn tilt_table_articulated_tips_when_the_tyres_clear_the_uphill_side() {
+    let chassis = rigid_grippy();
+    let straight = spring_bed_uphill_clear_deg(&chassis, 0.0);
+    let d_over_h = analytic_tilt_deg(&chassis);
+    assert!(
+        (straight - d_over_h).abs() < 0.01,
+        "straight: the spring bed's {straight}° against d/h {d_over_h}°"
+    );
+    let k = chassis.description().wheel.radial_stiffness_n_m;
+    let weight = chassis.total_mass() * chassis_model::GRAVITY_M_S2;
+    for articulation in [20.0, -20.0] {
+        let expected = spring_bed_uphill_clear_deg(&chassis, articulation);
+        // The oracle's premise: the three downhill tyres cannot hold the machine alone.
+        let mut pose = Pose::nominal(&chassis);
+        pose.articulation_rad = f64::to_radians(articulation);
+        let config = Kinematics::new(&chassis).configuration(&pose);
+        let c = config.contacts(chassis.wheel_radius(), &Vector3::z());
+        let (p2, p4, p6) = (c[1], c[3], c[5]);
+        let u = (p6 - p2).normalize();
+        let lever = ((p4 - p2) - u * u.dot(&(p4 - p2))).norm();
+        let h = config.whole.cm().z - p2.z;
+        assert!(
+            k * lever * lever < weight * h,
+            "{articulation}°: tyre 4 holds the machine about 2-6 (lever {lever} m)"
+        );
+
+        let mut log = TiltLog { ticks: Vec::new() };
+        let summary = tilt_table_observed(&chassis, articulation, &mut log);
+        let tip = summary.tilt_tip_deg.expect("the machine tipped");
+        let before_tip = || log.ticks.iter().take_while(|t| t.0 < tip);
+        let drift = before_tip()
+            .map(|t| (t.2.to_degrees() - articulation).abs())
+            .fold(0.0, f64::max);
+        assert!(drift < 0.05, "{articulation}°: the waist moved {drift}°");
+        let cleared = before_tip()
+            .find(|t| {
+                t.0 > 30.05
+                    && Tyre::ALL
+                        .iter()
+                        .all(|y| y.side != Side::Left || t.1[y.index()] < 0.001 * weight)
+            })
+            .map(|t| t.0)
+            .expect("the uphill side cleared before the tip");
+        assert!(
+            (cleared - expected).abs() < 0.5,
+            "{articulation}°: the uphill side cleared at {cleared}° against the tyres' statics {expected}°"
+        );
+        assert!(
+            (tip - expected).abs() < 0.5,
+            "{articulation}°: tipped at {tip}° against the tyres' statics {expected}°"
         );
     }
 }
