@@ -35,6 +35,7 @@ pub mod record;
 pub mod report;
 pub mod run;
 pub mod scenario;
+pub mod sweep;
 pub mod terrain;
 pub mod vehicle;
 pub mod visual;

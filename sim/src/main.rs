@@ -25,6 +25,11 @@ enum Command {
     Run(commands::run::Args),
     /// Run every scenario with an [expect] table; exit 0 all pass, 1 a failure, 2 bad input.
     Check(commands::check::Args),
+    /// Run a scenario over a grid of overrides and Monte-Carlo draws, in parallel: results.csv,
+    /// summary.md and the stability map; resumable, and in shards with --shard K/N.
+    Sweep(commands::sweep::Args),
+    /// Combine the output folders of a sweep's shards into the files one run would write.
+    Merge(commands::sweep::MergeArgs),
     /// Run the paper's cases and write the comparison report (markdown and PNG plots).
     Report(commands::report::Args),
     /// Steps per second and real-time factor of the reference scenario (median of runs), and
@@ -49,6 +54,8 @@ fn main() -> ExitCode {
         Command::Converge(args) => commands::converge::run(&args),
         Command::Check(args) => commands::check::run(&args),
         Command::Report(args) => commands::report::run(&args),
+        Command::Sweep(args) => commands::sweep::run(&args),
+        Command::Merge(args) => commands::sweep::merge(&args),
         Command::Kinematics(args) => commands::kinematics::run(&args),
         Command::Static(args) => commands::static_analysis::run(&args),
         Command::FuzzyEval(args) => commands::fuzzy_eval::run(&args),

@@ -429,3 +429,123 @@ fn check_update_golden_says_which_file_it_rewrote() {
     let o = check(&dir, &[]);
     assert_eq!(o.status.code(), Some(0), "{}", stdout(&o));
 }
+
+/// A sweep of 6 short drive_turn cases (1.5 s each) in `dir`.
+fn small_sweep(dir: &std::path::Path) -> std::path::PathBuf {
+    std::fs::create_dir_all(dir).expect("folder");
+    let file = dir.join("sweep.toml");
+    std::fs::write(
+        &file,
+        format!(
+            "name = \"cli sweep\"\nbase = \"{}\"\n\
+             set = [\"manoeuvre.accel_m_s2=4\", \"manoeuvre.turn_start_s=0.5\", \"manoeuvre.duration_s=1.5\"]\n\
+             [[axis]]\nkey = \"manoeuvre.speed_m_s\"\nvalues = [2.0, 3.0, 4.0]\n\
+             [[axis]]\nkey = \"manoeuvre.articulation_deg\"\nvalues = [0.0, 20.0]\n",
+            repo("scenarios/paper/drive_turn_30deg_9ms.toml")
+        ),
+    )
+    .expect("sweep file");
+    file
+}
+
+#[test]
+fn a_sweep_killed_mid_run_leaves_whole_files_and_resumes() {
+    let dir = std::env::temp_dir().join("chassis_cli_sweep_kill");
+    let _ = std::fs::remove_dir_all(&dir);
+    let file = small_sweep(&dir);
+    let out = dir.join("out");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_chassis-sim"))
+        .args(["sweep", file.to_str().expect("utf-8"), "--out"])
+        .arg(&out)
+        .args(["--jobs", "1"])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .expect("starts");
+    // Kill it (SIGKILL: no chance to tidy up) once the first case is recorded.
+    let results = out.join("results.csv");
+    let started = std::time::Instant::now();
+    while !results.is_file() && started.elapsed().as_secs() < 120 {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child.kill().expect("killed");
+    child.wait().expect("reaped");
+    let text = std::fs::read_to_string(&results).expect("results written before the kill");
+    let rows: Vec<&str> = text.lines().collect();
+    assert!(rows.len() >= 2, "{text}");
+    let width = rows[0].split(',').count();
+    assert!(
+        rows.iter().all(|r| r.split(',').count() == width),
+        "a half-written row:\n{text}"
+    );
+    // The records are the truth: one may be a step ahead of the table it was killed before.
+    let done_before = std::fs::read_dir(out.join("cases"))
+        .expect("case records")
+        .flatten()
+        .filter(|e| e.path().extension().is_some_and(|x| x == "json"))
+        .count();
+    assert!(done_before >= rows.len() - 1);
+
+    let o = chassis_sim(&[
+        "sweep",
+        file.to_str().expect("utf-8"),
+        "--out",
+        out.to_str().expect("utf-8"),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let said = stdout(&o);
+    assert!(
+        said.contains(&format!("{done_before} already done")) || done_before == 6,
+        "{said}"
+    );
+    let text = std::fs::read_to_string(&results).expect("results");
+    assert_eq!(text.lines().count(), 7, "{text}");
+    assert!(out.join("summary.md").is_file() && out.join("map.png").is_file());
+}
+
+#[test]
+fn a_bad_sweep_file_exits_2_naming_file_and_key() {
+    let dir = std::env::temp_dir().join("chassis_cli_sweep_bad");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("folder");
+    let file = dir.join("bad.toml");
+    std::fs::write(
+        &file,
+        format!(
+            "name = \"bad\"\nbase = \"{}\"\n[[axis]]\nkey = \"manoeuvre.speed_m_s\"\nvalues = [5.0]\nstep = 1\n",
+            repo("scenarios/paper/drive_turn_30deg_9ms.toml")
+        ),
+    )
+    .expect("file");
+    let o = chassis_sim(&["sweep", file.to_str().expect("utf-8"), "--out", "unused"]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(
+        e.contains("bad.toml") && e.contains("axis[0].step: unknown key"),
+        "{e}"
+    );
+
+    // Every case invalid (a misspelt key): bad input, not a sweep of failures.
+    std::fs::write(
+        &file,
+        format!(
+            "name = \"bad\"\nbase = \"{}\"\n[[axis]]\nkey = \"manoeuvre.sped_m_s\"\nvalues = [5.0, 6.0]\n",
+            repo("scenarios/paper/drive_turn_30deg_9ms.toml")
+        ),
+    )
+    .expect("file");
+    let out = dir.join("out");
+    let o = chassis_sim(&[
+        "sweep",
+        file.to_str().expect("utf-8"),
+        "--out",
+        out.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(
+        e.contains("no case of the sweep can be loaded") && e.contains("manoeuvre.sped_m_s"),
+        "{e}"
+    );
+    assert!(!out.exists(), "nothing written for a sweep that cannot run");
+}

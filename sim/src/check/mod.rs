@@ -18,6 +18,7 @@
 pub mod golden;
 mod report;
 
+pub(crate) use report::write_atomically;
 pub use report::{JSON_FILE, JUNIT_FILE, junit_xml, write_reports};
 
 use crate::metrics::{Status, Summary};
@@ -74,7 +75,8 @@ impl Options {
 }
 
 /// Every `.toml` file under `paths` (files as given, folders recursively), sorted, each once.
-/// Folders of results are skipped: a check's report folder (it holds `check.json`) and a run's
+/// Sweep files (`*.sweep.toml`) found in folders are not scenarios and are left out. Folders of
+/// results are skipped: a check's report folder (it holds `check.json`) and a run's
 /// output folder (it holds `summary.json`, beside the resolved `scenario.toml` of the run).
 pub fn discover(paths: &[PathBuf]) -> Result<Vec<PathBuf>, CheckError> {
     let mut files = Vec::new();
@@ -109,11 +111,17 @@ fn walk(dir: &Path, out: &mut Vec<PathBuf>) -> Result<(), CheckError> {
     for path in entries {
         if path.is_dir() {
             walk(&path, out)?;
-        } else if path.extension().is_some_and(|e| e == "toml") {
+        } else if path.extension().is_some_and(|e| e == "toml") && !is_sweep_file(&path) {
             out.push(path);
         }
     }
     Ok(())
+}
+
+/// A sweep file (`*.sweep.toml`, read by `chassis-sim sweep`), not a scenario.
+pub fn is_sweep_file(path: &Path) -> bool {
+    path.file_name()
+        .is_some_and(|n| n.to_string_lossy().ends_with(crate::sweep::FILE_SUFFIX))
 }
 
 /// Load and validate every file; all errors are reported together.
@@ -365,7 +373,11 @@ pub fn check_one(file: &Path, scenario: &Scenario, opts: &Options) -> ScenarioOu
 }
 
 /// Load the chassis, fit the scenario to it, build the controller and run.
-fn run_scenario(file: &Path, scenario: &Scenario, dir: &Path) -> Result<Summary, String> {
+pub(crate) fn run_scenario(
+    file: &Path,
+    scenario: &Scenario,
+    dir: &Path,
+) -> Result<Summary, String> {
     let chassis = match &scenario.chassis {
         Some(p) => Chassis::load(p),
         None => Chassis::default_asset(),

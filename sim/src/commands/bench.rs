@@ -16,6 +16,16 @@ pub struct Args {
     /// recording's overhead.
     #[arg(long)]
     recording: bool,
+    /// Instead: the throughput of this sweep file (cases per second) on 1 thread and on
+    /// `--jobs` threads, each from an empty output folder.
+    #[arg(long, value_name = "FILE")]
+    sweep: Option<std::path::PathBuf>,
+    /// With --sweep: time only the first N cases (spread over the grid: every k-th case).
+    #[arg(long, value_name = "N")]
+    cases: Option<usize>,
+    /// With --sweep: the threads of the parallel timing.
+    #[arg(long, default_value_t = 2)]
+    jobs: usize,
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -24,6 +34,9 @@ fn median(mut v: Vec<f64>) -> f64 {
 }
 
 pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
+    if let Some(file) = &args.sweep {
+        return sweep_throughput(file, args.cases, args.jobs);
+    }
     let scenario = Scenario::load_default(&args.set)?;
     let chassis = super::load_chassis(scenario.chassis.as_deref())?;
     let dir = std::env::temp_dir().join(format!("chassis-sim-bench-{}", std::process::id()));
@@ -84,5 +97,48 @@ pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
         );
         println!("recording size: {:.2} MB", rrd_bytes as f64 / 1e6);
     }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Cases per second of a sweep on 1 thread and on `jobs` threads, and their ratio.
+fn sweep_throughput(
+    file: &std::path::Path,
+    cases: Option<usize>,
+    jobs: usize,
+) -> anyhow::Result<ExitCode> {
+    use sim::sweep::{self, Options, Progress, Sweep};
+    anyhow::ensure!(jobs >= 1, "--jobs must be at least 1");
+    let sweep = Sweep::load(file)?;
+    let total = sweep.case_count();
+    let n = cases.unwrap_or(total).clamp(1, total);
+    // Every k-th case, so the timing sees the whole grid's mix of fast and slow cases.
+    let only: Vec<usize> = (0..n).map(|i| i * total / n).collect();
+    let root = std::env::temp_dir().join(format!("chassis-sim-bench-sweep-{}", std::process::id()));
+    let mut rates = Vec::new();
+    for threads in [1, jobs] {
+        let out = root.join(format!("jobs{threads}"));
+        let _ = std::fs::remove_dir_all(&out);
+        let mut o = Options::new(&out);
+        o.jobs = threads;
+        o.only = Some(only.clone());
+        o.keep_runs = false;
+        o.progress = Progress::Quiet;
+        let started = Instant::now();
+        let r = sweep::run(&sweep, &o)?;
+        let wall = started.elapsed().as_secs_f64();
+        let rate = r.ran as f64 / wall;
+        println!(
+            "{threads} thread(s): {} cases in {wall:.1} s: {rate:.3} cases/s",
+            r.ran
+        );
+        rates.push(rate);
+    }
+    let _ = std::fs::remove_dir_all(&root);
+    println!("sweep: {} ({n} of its {total} cases)", sweep.name);
+    println!(
+        "speed-up on {jobs} threads: {:.2}x (machine: {} logical cores)",
+        rates[1] / rates[0].max(1e-12),
+        std::thread::available_parallelism().map_or(1, usize::from)
+    );
     Ok(ExitCode::SUCCESS)
 }

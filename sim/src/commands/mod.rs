@@ -8,6 +8,7 @@ pub mod kinematics;
 pub mod report;
 pub mod run;
 pub mod static_analysis;
+pub mod sweep;
 
 use anyhow::Context;
 use chassis_model::Chassis;

@@ -9,6 +9,7 @@ use crate::check::{self, Options};
 use crate::metrics::Summary;
 use crate::scenario::Scenario;
 use chassis_model::CylinderId;
+pub(crate) use plot::FONT;
 pub use plot::use_font;
 use plot::{Line, Panel};
 use plotters::prelude::SeriesLabelPosition;

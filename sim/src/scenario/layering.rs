@@ -178,6 +178,37 @@ pub(crate) fn deserialize(table: &Table) -> Result<Scenario, Vec<Problem>> {
     }
 }
 
+/// Deserialize any strict table (a sweep file, say) the way a scenario is: the first serde error
+/// becomes a problem at its key path, in the same plain words.
+pub(crate) fn deserialize_strict<T: DeserializeOwned>(table: &Table) -> Result<T, Problem> {
+    serde_path_to_error::deserialize::<_, T>(table.clone())
+        .map_err(|e| problem(&key_path(e.path()), e.inner().message()))
+}
+
+/// Keys of a scenario that hold file paths (dotted, from the top of the file).
+pub const FILE_KEYS: &[&str] = &[
+    "chassis",
+    "terrain.source.file",
+    "controller.rule_base",
+    "expect.golden.file",
+];
+
+/// Make every file path in `value`, set at the dotted `key` of a scenario, absolute against
+/// `base` (a value may be a whole table holding a path key: `controller = { rule_base = .. }`).
+pub fn absolutize_file_keys(key: &str, value: &mut Value, base: &Path) {
+    match value {
+        Value::String(s) if FILE_KEYS.contains(&key) && Path::new(s.as_str()).is_relative() => {
+            *s = base.join(s.as_str()).to_string_lossy().into_owned();
+        }
+        Value::Table(t) => {
+            for (k, v) in t.iter_mut() {
+                absolutize_file_keys(&format!("{key}.{k}"), v, base);
+            }
+        }
+        _ => {}
+    }
+}
+
 fn key_path(path: &serde_path_to_error::Path) -> String {
     use serde_path_to_error::Segment;
     let mut out = String::new();

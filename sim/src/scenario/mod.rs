@@ -47,6 +47,9 @@ pub use validate::{
     Limits, MAX_DURATION_S, MAX_HEIGHTFIELD_SAMPLES, MAX_SLOPE_DEG, MAX_SPEED_M_S, MAX_TILT_DEG,
 };
 
+pub use layering::{FILE_KEYS, absolutize_file_keys};
+pub(crate) use layering::{deserialize_strict, parse_document};
+
 use layering::Override;
 
 /// The scenario the binary runs when given none: the paper's dangerous case.

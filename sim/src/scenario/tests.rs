@@ -34,7 +34,9 @@ fn toml_files(dir: &Path, out: &mut Vec<PathBuf>) {
         let path = entry.expect("dir entry").path();
         if path.is_dir() {
             toml_files(&path, out);
-        } else if path.extension().is_some_and(|e| e == "toml") {
+        } else if path.extension().is_some_and(|e| e == "toml")
+            && !crate::check::is_sweep_file(&path)
+        {
             out.push(path);
         }
     }
