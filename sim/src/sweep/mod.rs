@@ -7,6 +7,7 @@
 //! sweep.json      the sweep (axes, labels, samples, map) and its fingerprint
 //! cases/NNNNNN.json   one record per finished case, written atomically when it finishes
 //! results.csv     one row per finished case, in case order, rewritten atomically after each
+//!                 (in a sweep of many thousand cases, as often as costs a tenth of the time)
 //! summary.md      counts, the figure over the map's axes, the critical boundary, failures
 //! map.png         the heat map of the figure with the critical contour and rollovers marked
 //! runs/NNNNNN/    a case's run while it runs (kept with --keep-runs)
@@ -406,6 +407,8 @@ pub fn run(sweep: &Sweep, opts: &Options) -> Result<RunReport, SweepRunError> {
         failed: 0,
         errors: 0,
         write_error: None,
+        last_write: Instant::now(),
+        write_cost: std::time::Duration::ZERO,
     });
     let work = |case: &&Case| {
         let record = run_case(sweep, case, &fp, dir, opts.keep_runs || opts.only.is_some());
@@ -428,11 +431,19 @@ pub fn run(sweep: &Sweep, opts: &Options) -> Result<RunReport, SweepRunError> {
         }
         progress.finished(sweep, &record);
         st.records.insert(case.id, record);
-        let csv = results_csv(sweep, &st.records);
-        let path = dir.join(RESULTS_FILE);
-        if let Err(source) = write_atomically(&path, csv.as_bytes()) {
-            st.write_error
-                .get_or_insert(SweepRunError::Write { path, source });
+        // The table after every case, unless rewriting it has become dear (a sweep of many
+        // thousand cases): then at most a tenth of the time goes to it. The records are the
+        // truth either way, and the table is whole at the end.
+        if st.last_write.elapsed() >= st.write_cost * 10 {
+            let began = Instant::now();
+            let csv = results_csv(sweep, &st.records);
+            let path = dir.join(RESULTS_FILE);
+            if let Err(source) = write_atomically(&path, csv.as_bytes()) {
+                st.write_error
+                    .get_or_insert(SweepRunError::Write { path, source });
+            }
+            st.write_cost = began.elapsed();
+            st.last_write = Instant::now();
         }
     };
     let pool = rayon::ThreadPoolBuilder::new()
@@ -472,6 +483,9 @@ struct State {
     failed: usize,
     errors: usize,
     write_error: Option<SweepRunError>,
+    /// When `results.csv` was last rewritten, and how long that took.
+    last_write: Instant,
+    write_cost: std::time::Duration,
 }
 
 /// Make the folder, or check that it holds this sweep; write the manifest.
