@@ -98,7 +98,7 @@ impl Override {
 
 /// The text as one TOML value (`9`, `true`, `"x"`, `[1, 2]`, `{ type = "park" }`), or else the
 /// text itself as a string (`uphill`, `some name`).
-fn parse_value(raw: &str) -> Value {
+pub(crate) fn parse_value(raw: &str) -> Value {
     let wrapped = format!("v = {raw}");
     match wrapped.parse::<Table>() {
         Ok(mut t) if t.len() == 1 => t.remove("v").unwrap_or_else(|| Value::String(raw.into())),

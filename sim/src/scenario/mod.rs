@@ -48,7 +48,7 @@ pub use validate::{
 };
 
 pub use layering::{FILE_KEYS, absolutize_file_keys};
-pub(crate) use layering::{deserialize_strict, parse_document};
+pub(crate) use layering::{deserialize_strict, parse_document, parse_value};
 
 use layering::Override;
 

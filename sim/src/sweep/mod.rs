@@ -358,16 +358,24 @@ pub fn run(sweep: &Sweep, opts: &Options) -> Result<RunReport, SweepRunError> {
             .collect(),
     };
     // A sweep none of whose cases loads is a wrong sweep file, not a set of failed cases.
-    if !selected.is_empty() {
-        let first_err = selected.iter().find_map(|c| sweep.scenario(c).err());
-        if let Some(e) = first_err
-            && selected.iter().all(|c| sweep.scenario(c).is_err())
-        {
-            return Err(SweepRunError::NoValidCase {
-                file: sweep.file.clone(),
-                message: e.to_string(),
-            });
+    // One pass: stop at the first case that loads, keep the first error otherwise.
+    let mut first_err = None;
+    for c in &selected {
+        match sweep.scenario(c) {
+            Ok(_) => {
+                first_err = None;
+                break;
+            }
+            Err(e) => {
+                first_err.get_or_insert(e);
+            }
         }
+    }
+    if let Some(e) = first_err {
+        return Err(SweepRunError::NoValidCase {
+            file: sweep.file.clone(),
+            message: e.to_string(),
+        });
     }
     let fp = fingerprint(sweep, &cases)?;
     let manifest = Manifest {

@@ -423,19 +423,9 @@ impl Sweep {
 
 /// `key=value` with file paths in the value made absolute against `base`.
 fn absolutized_override(key: &str, raw: &str, base: &Path) -> String {
-    let mut value = parse_value(raw);
+    let mut value = scenario::parse_value(raw.trim());
     scenario::absolutize_file_keys(key, &mut value, base);
     format!("{key}={value}")
-}
-
-/// The text as one TOML value, or else the text itself as a string (as `--set` reads it).
-fn parse_value(raw: &str) -> Value {
-    match format!("v = {raw}").parse::<toml::Table>() {
-        Ok(mut t) if t.len() == 1 => t
-            .remove("v")
-            .unwrap_or_else(|| Value::String(raw.trim().into())),
-        _ => Value::String(raw.trim().to_owned()),
-    }
 }
 
 fn axis(a: &AxisFile, at: &str, base: &Path, problems: &mut Vec<Problem>) -> Option<Axis> {
@@ -504,7 +494,7 @@ fn numbers(values: &[Value]) -> Option<Vec<f64>> {
 pub(crate) fn numbers_of(texts: &[String]) -> Option<Vec<f64>> {
     let values: Option<Vec<Value>> = texts
         .iter()
-        .map(|t| match parse_value(t) {
+        .map(|t| match scenario::parse_value(t) {
             v @ (Value::Integer(_) | Value::Float(_)) => Some(v),
             _ => None,
         })
