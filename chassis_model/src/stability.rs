@@ -36,6 +36,17 @@ pub struct EdgeStability {
     pub force_angle_n_m: f64,
 }
 
+impl EdgeStability {
+    /// Whether the index measures a margin against tipping about this axis: the CM stands above
+    /// it (h > 0, |γ| < 90°). Once the force line through the CM passes below the axis, i = d/h
+    /// has left the tangent's branch: it runs through ±∞ as h crosses zero, and a CM inside and
+    /// below the axis (a machine lifted off this edge and tipping about the opposite one) reads
+    /// as a large negative index that says nothing about this axis.
+    pub fn measures_tipping(&self) -> bool {
+        self.h_m > 0.0
+    }
+}
+
 /// Stability about the axis through `p` and `q`. `inside` is any point on the support polygon's
 /// side of the axis (its centroid, for instance): it says which way is "inside".
 pub fn edge_stability(
@@ -275,6 +286,23 @@ mod tests {
             Point3::new(-l, a, 0.0),
             Point3::new(-l, -a, 0.0),
         ]
+    }
+
+    /// The paper's index about an edge the machine has been lifted off: as the machine tips
+    /// about the opposite edge, the CM passes level with this one and d/h runs through ±∞.
+    #[test]
+    fn the_index_stops_measuring_tipping_once_the_cm_passes_below_the_axis() {
+        let (p, q) = (Point3::new(-0.8, 0.0, 0.0), Point3::new(0.8, 0.0, 0.0));
+        let inside = Point3::new(0.0, 1.0, 0.0);
+        let f = Vector3::new(0.0, 0.0, -960.0 * G);
+        let at = |z: f64| edge_stability(&p, &q, &inside, &Point3::new(0.0, 0.5, z), &f);
+        let above = at(0.01);
+        assert!(above.measures_tipping() && (above.index - 50.0).abs() < 1e-9);
+        let below = at(-0.01);
+        assert!(!below.measures_tipping());
+        assert!((below.index + 50.0).abs() < 1e-9, "{}", below.index);
+        // The angle stays continuous through the singularity: just past 90°, inside.
+        assert!(below.angle_rad > std::f64::consts::FRAC_PI_2 && below.angle_rad < 1.6);
     }
 
     #[test]

@@ -62,6 +62,9 @@ pub enum Status {
 /// The `summary.json` of a run.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
+    /// The least index about the downhill 2-6 axis (whole machine, front and rear group, and the
+    /// least stable edge of the loaded polygon) before any rollover, over the logged steps at
+    /// which the CM stood above that axis (see [`chassis_model::stability::EdgeStability::measures_tipping`]).
     pub min_index: Option<f64>,
     pub min_index_time_s: Option<f64>,
     pub min_index_front: Option<f64>,
@@ -167,33 +170,37 @@ impl Summary {
     ) {
         let t = m.time_s;
         // The index minima stop at the rollover: past it the machine lies on its side and the
-        // index (tan of a tip angle beyond 90°) no longer describes its stability.
+        // index (tan of a tip angle beyond 90°) no longer describes its stability. Before it,
+        // a sample counts only where the index measures tipping about its axis (the CM above
+        // it): a machine lifted off the downhill edge and tipping uphill otherwise reports the
+        // singularity of d/h as h crosses zero (indices of −90 to −3900 were seen).
         if !self.rollover {
-            track_min(
-                m.index_whole.index,
-                t,
-                &mut self.min_index,
-                &mut self.min_index_time_s,
-            );
-            track_min(
-                m.index_front.index,
-                t,
-                &mut self.min_index_front,
-                &mut self.min_index_front_time_s,
-            );
-            track_min(
-                m.index_rear.index,
-                t,
-                &mut self.min_index_rear,
-                &mut self.min_index_rear_time_s,
-            );
-            if let Some(p) = &m.polygon {
-                track_min(
-                    p.edge.index,
-                    t,
+            let minima = [
+                (
+                    Some(&m.index_whole),
+                    &mut self.min_index,
+                    &mut self.min_index_time_s,
+                ),
+                (
+                    Some(&m.index_front),
+                    &mut self.min_index_front,
+                    &mut self.min_index_front_time_s,
+                ),
+                (
+                    Some(&m.index_rear),
+                    &mut self.min_index_rear,
+                    &mut self.min_index_rear_time_s,
+                ),
+                (
+                    m.polygon.as_ref().map(|p| &p.edge),
                     &mut self.min_index_polygon,
                     &mut self.min_index_polygon_time_s,
-                );
+                ),
+            ];
+            for (edge, min, at) in minima {
+                if let Some(e) = edge.filter(|e| e.measures_tipping()) {
+                    track_min(e.index, t, min, at);
+                }
             }
         }
         for ltr in [m.ltr, m.ltr_front, m.ltr_rear].into_iter().flatten() {

@@ -266,6 +266,34 @@ fn summary_keeps_the_first_minimum_with_its_time() {
     );
 }
 
+/// A machine lifted off its downhill edge and tipping uphill: the CM passes below the 2-6 axis
+/// and d/h runs through −∞. Those samples do not make the run's minimum.
+#[test]
+fn the_minimum_skips_samples_where_the_cm_is_below_the_axis() {
+    let c = config();
+    let mut summary = Summary::new();
+    let base = evaluate(&c, &box_sample(0.0, Vector3::zeros(), EVEN));
+    for (t, index, h_m) in [(0.0, 0.4, 0.6), (0.1, 0.3, 0.02), (0.2, -3910.0, -1.0e-4)] {
+        let mut m = base.clone();
+        m.time_s = t;
+        for e in [&mut m.index_whole, &mut m.index_front, &mut m.index_rear] {
+            (e.index, e.h_m) = (index, h_m);
+        }
+        if let Some(p) = m.polygon.as_mut() {
+            (p.edge.index, p.edge.h_m) = (index, h_m);
+        }
+        summary.observe(&m, &[], None);
+    }
+    for (min, at) in [
+        (summary.min_index, summary.min_index_time_s),
+        (summary.min_index_front, summary.min_index_front_time_s),
+        (summary.min_index_rear, summary.min_index_rear_time_s),
+        (summary.min_index_polygon, summary.min_index_polygon_time_s),
+    ] {
+        assert_eq!((min, at), (Some(0.3), Some(0.1)));
+    }
+}
+
 #[test]
 fn saturation_counts_are_named_and_ordered_as_the_cylinders() {
     let json = serde_json::to_value(SaturationCounts::default()).expect("serialisable");
