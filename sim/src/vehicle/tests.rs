@@ -14,14 +14,20 @@ struct Parked {
     chassis: Chassis,
 }
 
-fn park(slope_deg: f64, pose: impl FnOnce(&mut Pose)) -> Parked {
+/// The scenario's default substeps per step: the settings the holding must hold at.
+fn default_substeps() -> usize {
+    crate::scenario::Timing::default().solver_iterations as usize
+}
+
+/// Parked at the scenario's default step with `substeps` solver substeps.
+fn park(slope_deg: f64, substeps: usize, pose: impl FnOnce(&mut Pose)) -> Parked {
     let chassis = Chassis::default_asset().expect("shipped chassis");
     let mut p = Pose::nominal(&chassis);
     pose(&mut p);
     let mut world = PhysicsWorld::new();
     world.gravity = Vector::new(0.0, 0.0, -G as f32);
-    world.integration_parameters.dt = 1.0 / 400.0;
-    world.integration_parameters.num_solver_iterations = 8;
+    world.integration_parameters.dt = crate::scenario::Timing::default().dt_s as f32;
+    world.integration_parameters.num_solver_iterations = substeps;
     world.integration_parameters.warmstart_joints = true;
     world.integration_parameters.num_internal_pgs_iterations = super::PGS_ITERATIONS;
     world.integration_parameters.friction_in_bias_pass = super::FRICTION_IN_BIAS_PASS;
@@ -74,7 +80,7 @@ impl Parked {
 // three wheels and the sum of the loads missed m·g·cos 30° by 3.5 %.
 #[test]
 fn parked_on_30_degrees_the_ground_carries_m_g_cos_slope_and_the_cylinders_hold() {
-    let mut p = park(30.0, |_| {});
+    let mut p = park(30.0, default_substeps(), |_| {});
     let start = sense::measured_pose(&p.world, &p.vehicle);
     p.run(3.0);
     let expected = p.chassis.total_mass() * G * 30f64.to_radians().cos();
@@ -97,7 +103,7 @@ fn parked_on_30_degrees_the_ground_carries_m_g_cos_slope_and_the_cylinders_hold(
 // machine crept 5-7 mm/s on 30° (load migrating from tyre 2 to tyre 4 as the waist folded).
 #[test]
 fn parked_on_30_degrees_with_brakes_the_machine_creeps_less_than_1_mm_s() {
-    let mut p = park(30.0, |_| {});
+    let mut p = park(30.0, default_substeps(), |_| {});
     p.run(2.0);
     let at = |p: &Parked| {
         sense::body_pose(&p.world, &p.vehicle, BodyId::RearFrame)
@@ -114,10 +120,12 @@ fn parked_on_30_degrees_with_brakes_the_machine_creeps_less_than_1_mm_s() {
 /// physics reports: the joints' frames and anchors agree with the kinematics, and joint sag
 /// under the parked load stays below a millimetre. (Wheel centres also move by the tyres'
 /// radial deflection, which the kinematics does not model; the carriers are compared.)
+/// The sag is the iterative solver's joint error and shrinks with the substeps: at the
+/// scenario's default 4 it reaches 1.24 mm at tyre 4's carrier; this geometry check uses 8.
 #[test]
 fn physics_bodies_sit_where_the_product_of_exponentials_puts_them() {
     for (articulation, swing_offset) in [(0.0, 0.0), (20.0, 5.0), (-25.0, -4.0)] {
-        let mut p = park(30.0, |pose| {
+        let mut p = park(30.0, 8, |pose| {
             pose.articulation_rad = f64::to_radians(articulation);
             for s in &mut pose.swing_rad {
                 *s += f64::to_radians(swing_offset) * 0.5;
