@@ -133,7 +133,7 @@ pub fn run_observed(
     let settle_steps = (scenario.timing.settle_s / dt).round() as u64;
     for k in 0..settle_steps {
         w.set_gravity_tilt(scenario.ground_tilt_rad(0.0) - w.terrain.slope_rad());
-        actuate::set_wheel_speed(&mut w.physics, &w.vehicle, &model, 0.0);
+        w.drive_wheels(&model, None);
         actuate::set_articulation(
             &mut w.physics,
             &w.vehicle,
@@ -171,12 +171,9 @@ pub fn run_observed(
         }
         let (target_speed, target_art, tilt) = targets(scenario, &w, t, &command);
         w.set_gravity_tilt(tilt);
-        let wheel_rad_s = if scenario.brakes_applied(t) {
-            0.0
-        } else {
-            target_speed / chassis.wheel_radius()
-        };
-        actuate::set_wheel_speed(&mut w.physics, &w.vehicle, &model, wheel_rad_s);
+        let wheel_rad_s =
+            (!scenario.brakes_applied(t)).then(|| target_speed / chassis.wheel_radius());
+        w.drive_wheels(&model, wheel_rad_s);
         actuate::set_articulation(&mut w.physics, &w.vehicle, &model, target_art);
         w.actuate_cylinders(&command, &model, dt);
 

@@ -5,13 +5,16 @@ use crate::hydraulics::{Cylinder, CylinderSpec, Measurement};
 use crate::scenario::Scenario;
 use crate::terrain::{Terrain, insert_ground};
 use crate::vehicle::{ContactModel, Vehicle, actuate, build_vehicle, convert, sense};
-use chassis_model::{BodyId, Chassis, CylinderId, Kinematics, Pose};
+use chassis_model::{BodyId, Chassis, CylinderId, Kinematics, Pose, Tyre};
 use controllers::Command;
 use nalgebra::{Isometry3, Translation3, Vector3};
 use rapier3d::prelude::*;
 
 /// Clearance left under the lowest tyre when the machine is placed, m.
 const DROP_CLEARANCE_M: f64 = 0.002;
+/// A braked wheel turning slower than this on its carrier has stopped, rad/s (0.3 mm/s at
+/// the tread): from then on the brake holds its angle.
+const BRAKE_STOPPED_RAD_S: f64 = 1.0e-3;
 /// A body this far from the origin, or this fast, means the solution has exploded.
 const RUNAWAY_DISTANCE_M: f32 = 1.0e4;
 const RUNAWAY_SPEED_M_S: f32 = 1.0e3;
@@ -34,6 +37,9 @@ pub struct World<'a> {
     /// Those accelerations through the scenario's low-pass filter (`rollover.accel_filter_hz`).
     pub cm_accel: [Vector3<f64>; 3],
     accel_filter_hz: f64,
+    /// While the brakes are on, the spin angle each wheel is held at (where it stopped);
+    /// `None` while it is driven or still being stopped.
+    brake_hold_rad: [Option<f64>; 6],
 }
 
 impl<'a> World<'a> {
@@ -82,6 +88,8 @@ impl<'a> World<'a> {
             groups,
             cm_accel: [Vector3::zeros(); 3],
             accel_filter_hz: scenario.rollover.accel_filter_hz,
+            // The machine is assembled with its brakes on, at spin angle zero.
+            brake_hold_rad: [Some(0.0); 6],
         })
     }
 
@@ -93,6 +101,36 @@ impl<'a> World<'a> {
 
     pub fn gravity(&self) -> Vector3<f64> {
         convert::to_vec(self.physics.gravity)
+    }
+
+    /// The wheels: driven at `wheel_rad_s`, or with `None` braked. A braked wheel that still
+    /// turns is stopped by the speed servo (zero speed, at most the torque limit); once it has
+    /// stopped it is held at the spin angle where it stopped.
+    pub fn drive_wheels(&mut self, model: &ContactModel, wheel_rad_s: Option<f64>) {
+        match wheel_rad_s {
+            Some(rad_s) => {
+                self.brake_hold_rad = [None; 6];
+                actuate::set_wheel_speed(&mut self.physics, &self.vehicle, model, rad_s);
+            }
+            None => {
+                for t in Tyre::ALL {
+                    let i = t.index();
+                    if self.brake_hold_rad[i].is_none()
+                        && sense::wheel_spin_rate_rad_s(&self.physics, &self.vehicle, t).abs()
+                            < BRAKE_STOPPED_RAD_S
+                    {
+                        self.brake_hold_rad[i] =
+                            Some(sense::wheel_spin_rad(&self.physics, &self.vehicle, t));
+                    }
+                    match self.brake_hold_rad[i] {
+                        Some(hold) => {
+                            actuate::hold_wheel(&mut self.physics, &self.vehicle, model, t, hold)
+                        }
+                        None => actuate::stop_wheel(&mut self.physics, &self.vehicle, model, t),
+                    }
+                }
+            }
+        }
     }
 
     /// The actuator stage: each held command through the hydraulic model into its servo.

@@ -1,9 +1,10 @@
 //! Driving the vehicle's joint motors: the actuator stage's only contact with the engine.
 
 use super::{ContactModel, Vehicle};
+use chassis_model::Tyre;
 use rapier3d::prelude::*;
 
-/// Every wheel's speed servo: `wheel_rad_s` about the axle (0 brakes).
+/// Every wheel's speed servo: `wheel_rad_s` about the axle.
 pub fn set_wheel_speed(
     world: &mut PhysicsWorld,
     vehicle: &Vehicle,
@@ -18,6 +19,40 @@ pub fn set_wheel_speed(
                 model.drive_damping_n_m_s,
             );
         }
+    }
+}
+
+/// One wheel's brake holding: its spin angle kept at `hold_rad` (as
+/// [`super::sense::wheel_spin_rad`] reads it) by a stiff servo, up to the torque limit.
+pub fn hold_wheel(
+    world: &mut PhysicsWorld,
+    vehicle: &Vehicle,
+    model: &ContactModel,
+    tyre: Tyre,
+    hold_rad: f64,
+) {
+    if let Some(j) = world
+        .impulse_joints
+        .get_mut(vehicle.wheels[tyre.index()], true)
+    {
+        j.data.set_motor(
+            JointAxis::AngY,
+            hold_rad as f32,
+            0.0,
+            model.brake_stiffness_n_m_rad,
+            model.brake_damping_n_m_s_rad,
+        );
+    }
+}
+
+/// One wheel's brake stopping it: the speed servo at zero, up to the torque limit.
+pub fn stop_wheel(world: &mut PhysicsWorld, vehicle: &Vehicle, model: &ContactModel, tyre: Tyre) {
+    if let Some(j) = world
+        .impulse_joints
+        .get_mut(vehicle.wheels[tyre.index()], true)
+    {
+        j.data
+            .set_motor_velocity(JointAxis::AngY, 0.0, model.drive_damping_n_m_s);
     }
 }
 

@@ -20,9 +20,14 @@ pub struct ContactModel {
     /// Steering servo: N·m/rad and N·m·s/rad.
     pub steering_stiffness_n_m_rad: f32,
     pub steering_damping_n_m_s_rad: f32,
-    /// Drive motor: N·m·s/rad per rad/s of speed error, and the torque limit per wheel.
+    /// Drive motor: N·m·s/rad per rad/s of speed error, and the torque limit per wheel (also
+    /// the brake's holding torque).
     pub drive_damping_n_m_s: f32,
     pub drive_max_torque_n_m: f32,
+    /// Brake: a position servo on the wheel's spin that holds the angle at which the brake went
+    /// on, N·m/rad and N·m·s/rad, up to the torque limit.
+    pub brake_stiffness_n_m_rad: f32,
+    pub brake_damping_n_m_s_rad: f32,
     /// Tyre radial stiffness and damping, and the travel before the rim bottoms out.
     pub tyre_stiffness_n_m: f32,
     pub tyre_damping_n_s_m: f32,
@@ -41,9 +46,16 @@ impl ContactModel {
             steering_stiffness_n_m_rad: 5.0e6,
             steering_damping_n_m_s_rad: 2.0e5,
             // A stiff speed servo: the wheel follows its target speed unless the torque limit
-            // binds. With a zero target it is the parking brake.
+            // binds.
             drive_damping_n_m_s: 1.0e6,
             drive_max_torque_n_m: w.max_torque_n_m as f32,
+            // The brake holds a position, not a zero speed: a speed servo corrects no angle, so
+            // the solver's residual each substep accumulates as a slow roll of the braked
+            // wheels. Parked on 30° at 2.5 ms substeps that roll was 5-13 mm/s along the
+            // contour; holding the angle it is under 0.01 mm/s. As for the cylinders the
+            // damping stays well below k·dt, so the servo stays a stiff spring.
+            brake_stiffness_n_m_rad: 1.0e6,
+            brake_damping_n_m_s_rad: 1.0e2,
             tyre_stiffness_n_m: w.radial_stiffness_n_m as f32,
             tyre_damping_n_s_m: w.radial_damping_n_s_m as f32,
             tyre_travel_m: w.radial_travel_m as f32,
@@ -232,8 +244,14 @@ pub fn build_vehicle(
             model.tyre_stiffness_n_m,
             model.tyre_damping_n_s_m,
         )
+        // Assembled with the brakes on: the spin angle is zero at assembly.
         .motor_model(JointAxis::AngY, MotorModel::ForceBased)
-        .motor_velocity(JointAxis::AngY, 0.0, model.drive_damping_n_m_s)
+        .motor_position(
+            JointAxis::AngY,
+            0.0,
+            model.brake_stiffness_n_m_rad,
+            model.brake_damping_n_m_s_rad,
+        )
         .motor_max_force(JointAxis::AngY, model.drive_max_torque_n_m)
         .contacts_enabled(false)
         .build();

@@ -11,7 +11,8 @@
 //! - legs: a revolute hinge each, whose angle is the swing angle (both frames are parallel at
 //!   swing zero, so the joint's zero is the kinematics' zero);
 //! - wheels: one generic joint each, free to spin about the axle (a stiff speed servo with a
-//!   torque limit: drive and parking brake) and to move along the frame's downward normal
+//!   torque limit driving it; braked, a stiff servo holding the spin angle at which the wheel
+//!   stopped, up to the same limit) and to move along the frame's downward normal
 //!   against a spring-damper (the tyre's radial compliance, which makes the four-wheel front
 //!   support share its load instead of rocking on three wheels); the ball collider is the tyre;
 //! - cylinders: parent → barrel spherical at B, barrel → rod prismatic along B→C (the actuator),
@@ -30,8 +31,9 @@ pub const PGS_ITERATIONS: usize = 2;
 
 /// Solve tyre friction in the engine's position-correcting pass as well as in its velocity pass.
 /// By default friction sits out the correcting pass, so every joint correction may slide the
-/// tyres a little: parked on 30° that alone let the machine creep several mm/s. With it (and
-/// the legs' armature, see the chassis asset) the parked machine holds to about 0.2 mm/s.
+/// tyres a little: parked on 30° that alone let the machine creep several mm/s. With it, the
+/// legs' armature (see the chassis asset) and brakes that hold an angle, the parked machine
+/// holds to about 0.04 mm/s.
 pub const FRICTION_IN_BIAS_PASS: bool = true;
 
 #[cfg(test)]

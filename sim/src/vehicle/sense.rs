@@ -41,6 +41,38 @@ pub fn measured_pose(world: &PhysicsWorld, vehicle: &Vehicle) -> Pose {
     }
 }
 
+/// A wheel's spin angle on its carrier, rad in (−π, π], zero at assembly: the angle the
+/// engine's servo on the joint's AngY axis works with (twice the arcsine of the relative
+/// rotation's axle component, the rotation taken with a non-negative real part).
+pub fn wheel_spin_rad(world: &PhysicsWorld, vehicle: &Vehicle, tyre: chassis_model::Tyre) -> f64 {
+    let Some(joint) = world.impulse_joints.get(vehicle.wheels[tyre.index()]) else {
+        return 0.0;
+    };
+    let frame =
+        |body: RigidBodyHandle, local: rapier3d::math::Pose| *world.bodies[body].position() * local;
+    let f1 = frame(joint.body1(), joint.data.local_frame1);
+    let f2 = frame(joint.body2(), joint.data.local_frame2);
+    let mut rel = f1.rotation.inverse() * f2.rotation;
+    if rel.w < 0.0 {
+        rel = -rel;
+    }
+    2.0 * f64::from(rel.y.clamp(-1.0, 1.0)).asin()
+}
+
+/// A wheel's spin rate on its carrier, rad/s, about the axle.
+pub fn wheel_spin_rate_rad_s(
+    world: &PhysicsWorld,
+    vehicle: &Vehicle,
+    tyre: chassis_model::Tyre,
+) -> f64 {
+    let Some(joint) = world.impulse_joints.get(vehicle.wheels[tyre.index()]) else {
+        return 0.0;
+    };
+    let (carrier, wheel) = (&world.bodies[joint.body1()], &world.bodies[joint.body2()]);
+    let axle = (carrier.position() * joint.data.local_frame1).rotation * Vector::Y;
+    f64::from((wheel.angvel() - carrier.angvel()).dot(axle))
+}
+
 /// The normal load on a wheel, N: the whole step's contact impulses over the step.
 pub fn wheel_load_n(world: &PhysicsWorld, collider: ColliderHandle) -> f64 {
     let dt = f64::from(world.integration_parameters.dt);

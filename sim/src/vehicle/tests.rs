@@ -99,8 +99,9 @@ fn parked_on_30_degrees_the_ground_carries_m_g_cos_slope_and_the_cylinders_hold(
     }
 }
 
-// Guards the legs' armature and friction in the correcting pass: without them the parked
-// machine crept 5-7 mm/s on 30° (load migrating from tyre 2 to tyre 4 as the waist folded).
+// Guards the brakes, the legs' armature and friction in the correcting pass: with brakes that
+// held a zero speed rather than an angle the parked machine crept 0.2 mm/s on 30°, and without
+// the other two 5-7 mm/s (load migrating from tyre 2 to tyre 4 as the waist folded).
 #[test]
 fn parked_on_30_degrees_with_brakes_the_machine_creeps_less_than_1_mm_s() {
     let mut p = park(30.0, default_substeps(), |_| {});
