@@ -12,9 +12,11 @@ use rapier3d::prelude::*;
 
 /// Clearance left under the lowest tyre when the machine is placed, m.
 const DROP_CLEARANCE_M: f64 = 0.002;
-/// A braked wheel turning slower than this on its carrier has stopped, rad/s (0.3 mm/s at
-/// the tread): from then on the brake holds its angle.
-const BRAKE_STOPPED_RAD_S: f64 = 1.0e-3;
+/// A braked wheel turning slower than this on its carrier has stopped, rad/s (6 mm/s at the
+/// tread, 0.05 mrad in a step): from then on the brake holds its angle. Smaller would wait out
+/// the machine's rocking on its tyres after the stop, during which a wheel's spin rate swings
+/// by about 0.01 rad/s around zero.
+const BRAKE_STOPPED_RAD_S: f64 = 0.02;
 /// A body this far from the origin, or this fast, means the solution has exploded.
 const RUNAWAY_DISTANCE_M: f32 = 1.0e4;
 const RUNAWAY_SPEED_M_S: f32 = 1.0e3;
@@ -285,6 +287,43 @@ pub(crate) fn pose_of(w: &World<'_>, id: BodyId) -> Isometry3<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Braked while rolling, each wheel is first stopped by the speed servo and then held
+    /// where it stopped: the machine comes to rest a little beyond where the brakes went on and
+    /// stays there, instead of being pulled back to an angle latched while it still rolled.
+    #[test]
+    fn brakes_applied_while_rolling_stop_the_wheels_then_hold_them() {
+        let scenario = Scenario::default_embedded();
+        let chassis = Chassis::default_asset().expect("chassis");
+        let model = ContactModel::for_chassis(&chassis);
+        let mut w = World::new(&scenario, &chassis, &model).expect("world");
+        let dt = scenario.timing.dt_s;
+        let steps = |s: f64| (s / dt).round() as usize;
+        let run = |w: &mut World<'_>, seconds: f64, wheel_rad_s: Option<f64>| {
+            for _ in 0..steps(seconds) {
+                w.drive_wheels(&model, wheel_rad_s);
+                w.actuate_cylinders(&Command::hold(), &model, dt);
+                w.physics.step();
+                w.observe_cylinders();
+                w.after_step(dt);
+            }
+            pose_of(w, BodyId::RearFrame).translation.x
+        };
+        run(&mut w, 0.5, None);
+        let braked_at = run(&mut w, 1.5, Some(1.0 / chassis.wheel_radius()));
+        assert!(w.brake_hold_rad.iter().all(Option::is_none));
+        let stopped = run(&mut w, 1.0, None);
+        assert!(w.brake_hold_rad.iter().all(Option::is_some));
+        let later = run(&mut w, 1.0, None);
+        assert!(
+            stopped > braked_at,
+            "{stopped} m after braking at {braked_at} m"
+        );
+        assert!(
+            (later - stopped).abs() < 1.0e-3,
+            "{stopped} m, then {later} m"
+        );
+    }
 
     /// A non-finite body is reported with its name, so a diverging run can say where it broke.
     #[test]
