@@ -128,7 +128,13 @@ impl<'a> World<'a> {
                         Some(hold) => {
                             actuate::hold_wheel(&mut self.physics, &self.vehicle, model, t, hold)
                         }
-                        None => actuate::stop_wheel(&mut self.physics, &self.vehicle, model, t),
+                        None => actuate::set_one_wheel_speed(
+                            &mut self.physics,
+                            &self.vehicle,
+                            model,
+                            t,
+                            0.0,
+                        ),
                     }
                 }
             }

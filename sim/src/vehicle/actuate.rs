@@ -11,14 +11,29 @@ pub fn set_wheel_speed(
     model: &ContactModel,
     wheel_rad_s: f64,
 ) {
-    for h in vehicle.wheels {
-        if let Some(j) = world.impulse_joints.get_mut(h, true) {
-            j.data.set_motor_velocity(
-                JointAxis::AngY,
-                wheel_rad_s as f32,
-                model.drive_damping_n_m_s,
-            );
-        }
+    for t in Tyre::ALL {
+        set_one_wheel_speed(world, vehicle, model, t, wheel_rad_s);
+    }
+}
+
+/// One wheel's speed servo: `wheel_rad_s` about the axle, up to the torque limit (at zero, the
+/// brake stopping a wheel that still turns).
+pub fn set_one_wheel_speed(
+    world: &mut PhysicsWorld,
+    vehicle: &Vehicle,
+    model: &ContactModel,
+    tyre: Tyre,
+    wheel_rad_s: f64,
+) {
+    if let Some(j) = world
+        .impulse_joints
+        .get_mut(vehicle.wheels[tyre.index()], true)
+    {
+        j.data.set_motor_velocity(
+            JointAxis::AngY,
+            wheel_rad_s as f32,
+            model.drive_damping_n_m_s,
+        );
     }
 }
 
@@ -42,17 +57,6 @@ pub fn hold_wheel(
             model.brake_stiffness_n_m_rad,
             model.brake_damping_n_m_s_rad,
         );
-    }
-}
-
-/// One wheel's brake stopping it: the speed servo at zero, up to the torque limit.
-pub fn stop_wheel(world: &mut PhysicsWorld, vehicle: &Vehicle, model: &ContactModel, tyre: Tyre) {
-    if let Some(j) = world
-        .impulse_joints
-        .get_mut(vehicle.wheels[tyre.index()], true)
-    {
-        j.data
-            .set_motor_velocity(JointAxis::AngY, 0.0, model.drive_damping_n_m_s);
     }
 }
 

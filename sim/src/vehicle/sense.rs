@@ -41,17 +41,28 @@ pub fn measured_pose(world: &PhysicsWorld, vehicle: &Vehicle) -> Pose {
     }
 }
 
+/// A wheel's joint: the carrier and wheel bodies, and the joint's frame on each, in the world.
+fn wheel_joint_frames<'w>(
+    world: &'w PhysicsWorld,
+    vehicle: &Vehicle,
+    tyre: chassis_model::Tyre,
+) -> Option<([&'w RigidBody; 2], [rapier3d::math::Pose; 2])> {
+    let joint = world.impulse_joints.get(vehicle.wheels[tyre.index()])?;
+    let (carrier, wheel) = (&world.bodies[joint.body1()], &world.bodies[joint.body2()]);
+    let frames = [
+        *carrier.position() * joint.data.local_frame1,
+        *wheel.position() * joint.data.local_frame2,
+    ];
+    Some(([carrier, wheel], frames))
+}
+
 /// A wheel's spin angle on its carrier, rad in (−π, π], zero at assembly: the angle the
 /// engine's servo on the joint's AngY axis works with (twice the arcsine of the relative
 /// rotation's axle component, the rotation taken with a non-negative real part).
 pub fn wheel_spin_rad(world: &PhysicsWorld, vehicle: &Vehicle, tyre: chassis_model::Tyre) -> f64 {
-    let Some(joint) = world.impulse_joints.get(vehicle.wheels[tyre.index()]) else {
+    let Some((_, [f1, f2])) = wheel_joint_frames(world, vehicle, tyre) else {
         return 0.0;
     };
-    let frame =
-        |body: RigidBodyHandle, local: rapier3d::math::Pose| *world.bodies[body].position() * local;
-    let f1 = frame(joint.body1(), joint.data.local_frame1);
-    let f2 = frame(joint.body2(), joint.data.local_frame2);
     let mut rel = f1.rotation.inverse() * f2.rotation;
     if rel.w < 0.0 {
         rel = -rel;
@@ -65,11 +76,10 @@ pub fn wheel_spin_rate_rad_s(
     vehicle: &Vehicle,
     tyre: chassis_model::Tyre,
 ) -> f64 {
-    let Some(joint) = world.impulse_joints.get(vehicle.wheels[tyre.index()]) else {
+    let Some(([carrier, wheel], [f1, _])) = wheel_joint_frames(world, vehicle, tyre) else {
         return 0.0;
     };
-    let (carrier, wheel) = (&world.bodies[joint.body1()], &world.bodies[joint.body2()]);
-    let axle = (carrier.position() * joint.data.local_frame1).rotation * Vector::Y;
+    let axle = f1.rotation * Vector::Y;
     f64::from((wheel.angvel() - carrier.angvel()).dot(axle))
 }
 
