@@ -31,10 +31,12 @@
 pub mod check;
 pub mod hydraulics;
 pub mod metrics;
+pub mod plot;
 pub mod record;
 pub mod report;
 pub mod run;
 pub mod scenario;
+pub mod stable;
 pub mod sweep;
 pub mod terrain;
 pub mod vehicle;

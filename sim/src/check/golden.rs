@@ -4,9 +4,10 @@
 //! The file: `#` comment lines, then a header `time_s,<channel>,...`, then one row per sample,
 //! every value written so that it reads back to the same bits.
 
+use crate::record::{RecordError, Timeseries, parse_cell};
 use crate::scenario::Golden;
 use serde::Serialize;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// Samples of chosen channels: `rows[k][0]` is the time, then the channels in order.
 #[derive(Debug, Clone, PartialEq)]
@@ -33,68 +34,92 @@ const TIME_TOL_S: f64 = 1e-6;
 /// Disagreements listed in a report; the rest are only counted.
 const LISTED_MISMATCHES: usize = 5;
 
+/// Why a trace could not be read or compared. Every message names the file.
+#[derive(Debug, thiserror::Error)]
+pub enum GoldenError {
+    /// The run's time series.
+    #[error(transparent)]
+    Timeseries(crate::record::RecordError),
+    #[error("expect.golden.channels: `{0}` is not a column of the run's time series")]
+    NoSuchChannel(String),
+    #[error(
+        "{}: cannot read the golden trace ({source}); `chassis-sim check --update-golden` writes it",
+        path.display()
+    )]
+    Read {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("{}: no header line", path.display())]
+    NoHeader { path: PathBuf },
+    #[error("{}: the header must be `time_s,<channel>,...`, found `{header}`", path.display())]
+    Header { path: PathBuf, header: String },
+    #[error("{}:{line}: a value is not a number", path.display())]
+    NotANumber { path: PathBuf, line: usize },
+    #[error("{}:{line}: {values} values, the header has {columns}", path.display())]
+    RowLength {
+        path: PathBuf,
+        line: usize,
+        values: usize,
+        columns: usize,
+    },
+    #[error(
+        "{file}: the golden file's channels [{}] are not the scenario's [{}]; \
+         rewrite it with `chassis-sim check --update-golden`",
+        found.join(", "),
+        expected.join(", ")
+    )]
+    Channels {
+        file: String,
+        found: Vec<String>,
+        expected: Vec<String>,
+    },
+}
+
 /// Read `channels` from a run's `timeseries.csv`, keeping the rows at whole multiples of
 /// `every_s`.
-pub fn decimate(timeseries: &Path, channels: &[String], every_s: f64) -> Result<Trace, String> {
-    let name = timeseries.display();
-    let mut reader = csv::Reader::from_path(timeseries).map_err(|e| format!("{name}: {e}"))?;
-    let header = reader
-        .headers()
-        .map_err(|e| format!("{name}: {e}"))?
-        .clone();
-    let mut columns = Vec::with_capacity(channels.len() + 1);
-    for c in std::iter::once("time_s").chain(channels.iter().map(String::as_str)) {
-        let i = header.iter().position(|h| h == c).ok_or_else(|| {
-            format!("expect.golden.channels: `{c}` is not a column of the run's time series")
-        })?;
-        columns.push(i);
-    }
-    let mut rows = Vec::new();
-    for (line, record) in reader.records().enumerate() {
-        let record = record.map_err(|e| format!("{name}: {e}"))?;
-        let row = columns
-            .iter()
-            .map(|&i| parse_cell(record.get(i).unwrap_or("")))
-            .collect::<Option<Vec<f64>>>()
-            .ok_or_else(|| format!("{name}: row {}: a value is not a number", line + 2))?;
-        let k = (row[0] / every_s).round();
-        if k >= 1.0 && (row[0] - k * every_s).abs() <= TIME_TOL_S {
-            rows.push(row);
-        }
-    }
+pub fn decimate(timeseries: &Path, channels: &[String], every_s: f64) -> Result<Trace, GoldenError> {
+    let names: Vec<&str> = std::iter::once("time_s")
+        .chain(channels.iter().map(String::as_str))
+        .collect();
+    let series = Timeseries::read_columns(timeseries, &names).map_err(|e| match e {
+        RecordError::NoSuchColumn { column, .. } => GoldenError::NoSuchChannel(column),
+        e => GoldenError::Timeseries(e),
+    })?;
+    let rows = series
+        .rows
+        .into_iter()
+        .filter(|row| {
+            let k = (row[0] / every_s).round();
+            k >= 1.0 && (row[0] - k * every_s).abs() <= TIME_TOL_S
+        })
+        .collect();
     Ok(Trace {
         channels: channels.to_vec(),
         rows,
     })
 }
 
-fn parse_cell(s: &str) -> Option<f64> {
-    match s.trim() {
-        "NaN" => Some(f64::NAN),
-        "inf" => Some(f64::INFINITY),
-        "-inf" => Some(f64::NEG_INFINITY),
-        t => t.parse().ok(),
-    }
-}
-
 /// Read a golden file. Errors name the file and the line.
-pub fn read(path: &Path) -> Result<Trace, String> {
-    let name = path.display();
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        format!("{name}: cannot read the golden trace ({e}); `chassis-sim check --update-golden` writes it")
+pub fn read(path: &Path) -> Result<Trace, GoldenError> {
+    let text = std::fs::read_to_string(path).map_err(|source| GoldenError::Read {
+        path: path.to_path_buf(),
+        source,
     })?;
     let mut lines = text
         .lines()
         .enumerate()
         .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
-    let (_, header) = lines
-        .next()
-        .ok_or_else(|| format!("{name}: no header line"))?;
+    let (_, header) = lines.next().ok_or_else(|| GoldenError::NoHeader {
+        path: path.to_path_buf(),
+    })?;
     let cells: Vec<&str> = header.split(',').map(str::trim).collect();
     if cells.first() != Some(&"time_s") || cells.len() < 2 {
-        return Err(format!(
-            "{name}: the header must be `time_s,<channel>,...`, found `{header}`"
-        ));
+        return Err(GoldenError::Header {
+            path: path.to_path_buf(),
+            header: header.to_owned(),
+        });
     }
     let channels: Vec<String> = cells[1..].iter().map(|c| (*c).to_owned()).collect();
     let mut rows = Vec::new();
@@ -103,14 +128,17 @@ pub fn read(path: &Path) -> Result<Trace, String> {
             .split(',')
             .map(parse_cell)
             .collect::<Option<Vec<f64>>>()
-            .ok_or_else(|| format!("{name}:{}: a value is not a number", i + 1))?;
+            .ok_or_else(|| GoldenError::NotANumber {
+                path: path.to_path_buf(),
+                line: i + 1,
+            })?;
         if row.len() != cells.len() {
-            return Err(format!(
-                "{name}:{}: {} values, the header has {}",
-                i + 1,
-                row.len(),
-                cells.len()
-            ));
+            return Err(GoldenError::RowLength {
+                path: path.to_path_buf(),
+                line: i + 1,
+                values: row.len(),
+                columns: cells.len(),
+            });
         }
         rows.push(row);
     }
@@ -138,15 +166,14 @@ pub fn render(trace: &Trace, scenario_file: &str) -> String {
 }
 
 /// Compare a run's trace with the golden one under `spec`'s tolerances.
-pub fn compare(spec: &Golden, run: &Trace, golden: &Trace) -> Result<GoldenOutcome, String> {
+pub fn compare(spec: &Golden, run: &Trace, golden: &Trace) -> Result<GoldenOutcome, GoldenError> {
     let file = spec.file.display().to_string();
     if golden.channels != spec.channels {
-        return Err(format!(
-            "{file}: the golden file's channels [{}] are not the scenario's [{}]; \
-             rewrite it with `chassis-sim check --update-golden`",
-            golden.channels.join(", "),
-            spec.channels.join(", ")
-        ));
+        return Err(GoldenError::Channels {
+            file,
+            found: golden.channels.clone(),
+            expected: spec.channels.clone(),
+        });
     }
     let mut mismatches = Vec::new();
     let mut count = 0;

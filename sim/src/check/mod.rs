@@ -18,7 +18,6 @@
 pub mod golden;
 mod report;
 
-pub(crate) use report::write_atomically;
 pub use report::{JSON_FILE, JUNIT_FILE, junit_xml, write_reports};
 
 use crate::metrics::{Status, Summary};
@@ -453,7 +452,7 @@ fn golden_step(
     .map_err(|e| format!("{}: {e}", file.display()))?;
     if update {
         let text = golden::render(&run, &file.display().to_string());
-        report::write_atomically(&spec.file, text.as_bytes())
+        crate::record::write_atomically(&spec.file, text.as_bytes())
             .map_err(|e| format!("{}: {e}", file.display()))?;
         return Ok(GoldenStep::Updated(spec.file.display().to_string()));
     }

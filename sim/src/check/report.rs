@@ -3,8 +3,8 @@
 //! atomically, so an interrupted check leaves the previous reports whole.
 
 use super::{CheckError, Report, Verdict};
+use crate::record::write_atomically;
 use std::fs;
-use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 /// The JSON report's file name in the report folder.
@@ -28,25 +28,6 @@ pub fn write_reports(report: &Report, dir: &Path) -> Result<(PathBuf, PathBuf), 
     let xml_path = dir.join(JUNIT_FILE);
     write_atomically(&xml_path, junit_xml(report).as_bytes()).map_err(write_err(&xml_path))?;
     Ok((json_path, xml_path))
-}
-
-/// Write `bytes` to a temporary file beside `path`, sync it, and rename it over `path`.
-pub(crate) fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let name = path
-        .file_name()
-        .map_or_else(|| "report".into(), |n| n.to_string_lossy().into_owned());
-    let tmp = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
-    let result = (|| {
-        let mut f = fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        drop(f);
-        fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = fs::remove_file(&tmp); // only ever our own temporary file
-    }
-    result
 }
 
 /// The report as JUnit XML: a `testsuite` of one `testcase` per scenario; a failed expectation

@@ -24,7 +24,7 @@ pub struct Args {
 
 pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
     // Before any run, so a missing font costs nothing.
-    sim::report::use_font(args.font.as_deref()).map_err(anyhow::Error::msg)?;
+    sim::plot::use_font(args.font.as_deref())?;
     let jobs = args
         .jobs
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from));

@@ -1,17 +1,16 @@
 //! A hash of the logged numbers, so two runs can be compared exactly.
 //!
-//! FNV-1a, 64 bit (offset basis 0xcbf29ce484222325, prime 0x100000001b3), over the eight
-//! little-endian bytes of `f64::to_bits` of every logged value, row by row, column by column.
+//! FNV-1a, 64 bit ([`crate::stable::Fnv1a`]), over the eight little-endian bytes of
+//! `f64::to_bits` of every logged value, row by row, column by column.
 //! Every NaN is hashed as `f64::NAN`: the CSV cannot carry a NaN's payload, and the hash must be
 //! recomputable from the file. Printed as 16 lower-case hex digits.
 
-const OFFSET_BASIS: u64 = 0xcbf2_9ce4_8422_2325;
-const PRIME: u64 = 0x0000_0100_0000_01b3;
+use crate::stable::Fnv1a;
 
 /// FNV-1a 64 over the bits of a stream of f64 values.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct ResultHasher {
-    state: u64,
+    state: Fnv1a,
     values: u64,
 }
 
@@ -24,7 +23,7 @@ impl Default for ResultHasher {
 impl ResultHasher {
     pub fn new() -> Self {
         Self {
-            state: OFFSET_BASIS,
+            state: Fnv1a::new(),
             values: 0,
         }
     }
@@ -36,10 +35,7 @@ impl ResultHasher {
         } else {
             value.to_bits()
         };
-        for byte in bits.to_le_bytes() {
-            self.state ^= u64::from(byte);
-            self.state = self.state.wrapping_mul(PRIME);
-        }
+        self.state.write(&bits.to_le_bytes());
         self.values += 1;
     }
 
@@ -54,12 +50,12 @@ impl ResultHasher {
     }
 
     pub fn value(&self) -> u64 {
-        self.state
+        self.state.value()
     }
 
     /// The hash as 16 hex digits.
     pub fn hex(&self) -> String {
-        format!("{:016x}", self.state)
+        self.state.hex()
     }
 }
 
@@ -104,9 +100,8 @@ mod tests {
         // FNV-1a 64 of the empty input is the offset basis; of the single byte 'a' it is
         // 0xaf63dc4c8601ec8c (the reference test vectors).
         assert_eq!(ResultHasher::new().hex(), "cbf29ce484222325");
-        let mut state = OFFSET_BASIS;
-        state ^= u64::from(b'a');
-        state = state.wrapping_mul(PRIME);
-        assert_eq!(state, 0xaf63_dc4c_8601_ec8c);
+        let mut h = Fnv1a::new();
+        h.write(b"a");
+        assert_eq!(h.value(), 0xaf63_dc4c_8601_ec8c);
     }
 }

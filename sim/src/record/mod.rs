@@ -1,4 +1,6 @@
-//! The recorder: the time series (`timeseries.csv`) and the run summary (`summary.json`).
+//! The recorder: the time series (`timeseries.csv`) and the run summary (`summary.json`), the
+//! time series read back ([`Timeseries`]), and the atomic file replacement every rewritten
+//! result file goes through ([`write_atomically`]).
 //!
 //! [`TimeseriesWriter`] appends one row per logged step straight to its file and flushes every
 //! few rows and on drop or [`TimeseriesWriter::finish`], so a run that fails part way keeps the
@@ -21,6 +23,7 @@
 //! # Ok(()) }
 //! ```
 
+mod atomic;
 mod columns;
 mod summary_file;
 mod timeseries;
@@ -29,8 +32,11 @@ mod timeseries;
 mod tests;
 
 pub use columns::{SAT_FORCE, SAT_SPEED, SAT_STROKE, metric_columns, metric_values};
+pub use atomic::{is_temporary, replace_file, temp_path, write_atomically};
 pub use summary_file::{SUMMARY_FILE, write_json_atomically, write_summary};
-pub use timeseries::{DEFAULT_FLUSH_EVERY_ROWS, TIMESERIES_FILE, TimeseriesWriter};
+pub use timeseries::{
+    DEFAULT_FLUSH_EVERY_ROWS, TIMESERIES_FILE, Timeseries, TimeseriesWriter, parse_cell,
+};
 
 use std::path::PathBuf;
 
@@ -53,4 +59,8 @@ pub enum RecordError {
     ExtraColumns { problems: Vec<String> },
     #[error("{expected} extra column values expected, {got} given")]
     ExtraValues { expected: usize, got: usize },
+    #[error("{}: no column `{column}`", path.display())]
+    NoSuchColumn { path: PathBuf, column: String },
+    #[error("{}: row {row}: a value is not a number", path.display())]
+    NotANumber { path: PathBuf, row: usize },
 }

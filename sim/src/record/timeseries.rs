@@ -167,3 +167,90 @@ fn check_extra(metric: &[String], extra: &[&str]) -> Result<(), RecordError> {
         Err(RecordError::ExtraColumns { problems })
     }
 }
+
+/// A time series read back: column names and every row's values, in the file's order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Timeseries {
+    pub columns: Vec<String>,
+    /// `rows[k][i]` is row k's value in `columns[i]`.
+    pub rows: Vec<Vec<f64>>,
+}
+
+impl Timeseries {
+    /// Read a whole time series (as [`TimeseriesWriter`] wrote it: every value back to the same
+    /// bits, `NaN`, `inf` and `-inf` included).
+    pub fn read(path: &Path) -> Result<Self, RecordError> {
+        Self::read_some(path, None)
+    }
+
+    /// Read only `columns`, in that order.
+    pub fn read_columns(path: &Path, columns: &[&str]) -> Result<Self, RecordError> {
+        Self::read_some(path, Some(columns))
+    }
+
+    fn read_some(path: &Path, wanted: Option<&[&str]>) -> Result<Self, RecordError> {
+        let csv_err = |source| RecordError::Csv {
+            path: path.to_path_buf(),
+            source,
+        };
+        let mut reader = csv::Reader::from_path(path).map_err(csv_err)?;
+        let header: Vec<String> = reader
+            .headers()
+            .map_err(csv_err)?
+            .iter()
+            .map(String::from)
+            .collect();
+        let (columns, index): (Vec<String>, Vec<usize>) = match wanted {
+            None => (header.clone(), (0..header.len()).collect()),
+            Some(names) => names
+                .iter()
+                .map(|&name| {
+                    let i = header.iter().position(|h| h == name).ok_or_else(|| {
+                        RecordError::NoSuchColumn {
+                            path: path.to_path_buf(),
+                            column: name.to_owned(),
+                        }
+                    })?;
+                    Ok((name.to_owned(), i))
+                })
+                .collect::<Result<Vec<_>, RecordError>>()?
+                .into_iter()
+                .unzip(),
+        };
+        let mut rows = Vec::new();
+        for (line, record) in reader.records().enumerate() {
+            let record = record.map_err(csv_err)?;
+            let row = index
+                .iter()
+                .map(|&i| parse_cell(record.get(i).unwrap_or("")))
+                .collect::<Option<Vec<f64>>>()
+                .ok_or_else(|| RecordError::NotANumber {
+                    path: path.to_path_buf(),
+                    row: line + 2,
+                })?;
+            rows.push(row);
+        }
+        Ok(Self { columns, rows })
+    }
+
+    /// The index of a column.
+    pub fn column(&self, name: &str) -> Option<usize> {
+        self.columns.iter().position(|c| c == name)
+    }
+
+    /// One column's values, row by row.
+    pub fn values(&self, name: &str) -> Option<Vec<f64>> {
+        let i = self.column(name)?;
+        Some(self.rows.iter().map(|r| r[i]).collect())
+    }
+}
+
+/// A cell as the writer prints it (`{:?}`): any number, `NaN`, `inf` or `-inf`.
+pub fn parse_cell(s: &str) -> Option<f64> {
+    match s.trim() {
+        "NaN" => Some(f64::NAN),
+        "inf" => Some(f64::INFINITY),
+        "-inf" => Some(f64::NEG_INFINITY),
+        t => t.parse().ok(),
+    }
+}

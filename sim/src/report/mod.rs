@@ -2,16 +2,13 @@
 //! (`scenarios/paper/`), plot them as the paper's figures and write a markdown report with the
 //! paper's numbers beside this model's.
 
-mod plot;
 mod tables;
 
 use crate::check::{self, Options};
 use crate::metrics::Summary;
 use crate::scenario::Scenario;
 use chassis_model::CylinderId;
-pub(crate) use plot::FONT;
-pub use plot::use_font;
-use plot::{Line, Panel};
+use crate::plot::{self, Line, Panel, PlotError};
 use plotters::prelude::SeriesLabelPosition;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -73,8 +70,12 @@ impl CaseRun {
 pub enum ReportError {
     #[error("{0}")]
     Check(#[from] check::CheckError),
-    #[error("{0}")]
-    Case(String),
+    #[error("{0}: no summary")]
+    NoSummary(String),
+    #[error(transparent)]
+    Trace(#[from] check::golden::GoldenError),
+    #[error(transparent)]
+    Plot(#[from] PlotError),
     #[error("writing {}: {source}", path.display())]
     Write {
         path: PathBuf,
@@ -114,9 +115,8 @@ pub fn paper(
         let summary: Summary = std::fs::read_to_string(dir.join(crate::record::SUMMARY_FILE))
             .ok()
             .and_then(|t| serde_json::from_str(&t).ok())
-            .ok_or_else(|| ReportError::Case(format!("{}: no summary", outcome.file)))?;
-        let series = read_series(&dir.join(crate::record::TIMESERIES_FILE), &channels())
-            .map_err(ReportError::Case)?;
+            .ok_or_else(|| ReportError::NoSummary(outcome.file.clone()))?;
+        let series = read_series(&dir.join(crate::record::TIMESERIES_FILE), &channels())?;
         runs.push(CaseRun {
             case: *case,
             summary,
@@ -127,7 +127,7 @@ pub fn paper(
         path: out.to_path_buf(),
         source,
     })?;
-    let figures = draw_figures(&runs, out).map_err(ReportError::Case)?;
+    let figures = draw_figures(&runs, out)?;
     let text = tables::markdown(&runs, &figures);
     let path = out.join("README.md");
     std::fs::write(&path, text).map_err(|source| ReportError::Write {
@@ -140,7 +140,7 @@ pub fn paper(
 fn read_series(
     path: &Path,
     channels: &[String],
-) -> Result<BTreeMap<String, Vec<(f64, f64)>>, String> {
+) -> Result<BTreeMap<String, Vec<(f64, f64)>>, check::golden::GoldenError> {
     let trace = check::golden::decimate(path, channels, 0.05)?;
     let mut out = BTreeMap::new();
     for (i, c) in channels.iter().enumerate() {
@@ -166,7 +166,7 @@ pub(crate) struct Figure {
 const INDEX_RANGE: (f64, f64) = (-0.6, 1.2);
 const TIME_RANGE: (f64, f64) = (0.0, 16.0);
 
-fn draw_figures(runs: &[CaseRun], out: &Path) -> Result<Vec<Figure>, String> {
+fn draw_figures(runs: &[CaseRun], out: &Path) -> Result<Vec<Figure>, PlotError> {
     let mut figures = Vec::new();
     // Figs 4 and 5: the whole machine's index over time, one line per speed.
     for (art, speeds, fig) in [

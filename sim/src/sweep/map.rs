@@ -5,7 +5,7 @@
 use super::CaseRecord;
 use super::Sweep;
 use super::results::{Cell, Grid};
-use crate::report::{FONT, use_font};
+use crate::plot::{FONT, PlotError, use_font};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::collections::BTreeMap;
@@ -16,14 +16,14 @@ const PANEL_H: u32 = 440;
 const COLOURBAR_W: u32 = 110;
 const NO_DATA: RGBColor = RGBColor(200, 200, 200);
 
-/// Draw the map into `path` (through a temporary file, renamed over it). `Ok(false)` when the
-/// sweep has no two numeric axes; `Err` says why it could not be drawn (no font, say).
+/// Draw the map into `path` (replaced atomically). `Ok(false)` when the sweep has no two numeric
+/// axes; `Err` says why it could not be drawn (no font, say).
 pub(crate) fn draw(
     sweep: &Sweep,
     records: &BTreeMap<usize, CaseRecord>,
     font: Option<&Path>,
     path: &Path,
-) -> Result<bool, String> {
+) -> Result<bool, PlotError> {
     let Some(grid) = Grid::of(sweep, records) else {
         return Ok(false);
     };
@@ -35,14 +35,9 @@ pub(crate) fn draw(
         PANEL_W * cols as u32 + COLOURBAR_W,
         PANEL_H * rows as u32 + 50,
     );
-    let name = path
-        .file_name()
-        .map_or_else(|| "map.png".into(), |n| n.to_string_lossy().into_owned());
-    let tmp = path.with_file_name(format!(".{name}.tmp-{}.png", std::process::id()));
-    let result = (|| {
-        let root = BitMapBackend::new(&tmp, (w, h)).into_drawing_area();
-        let e = |e: DrawingAreaErrorKind<_>| format!("{e:?}");
-        root.fill(&WHITE).map_err(e)?;
+    crate::record::replace_file(path, |tmp| {
+        let root = BitMapBackend::new(tmp, (w, h)).into_drawing_area();
+        root.fill(&WHITE).map_err(PlotError::draw)?;
         let (title, body) = root.split_vertically(50);
         title
             .draw(&Text::new(
@@ -50,21 +45,17 @@ pub(crate) fn draw(
                 (12, 14),
                 (FONT, 22).into_font(),
             ))
-            .map_err(e)?;
+            .map_err(PlotError::draw)?;
         let (panels, bar) = body.split_horizontally(PANEL_W * cols as u32);
         let scale = Scale::of(&grid);
         for (area, facet) in panels.split_evenly((rows, cols)).iter().zip(&grid.facets) {
             panel(area, &grid, &facet.label, &facet.cells, &scale)?;
         }
         colour_bar(&bar, &grid, &scale)?;
-        root.present().map_err(e)?;
-        drop(root);
-        std::fs::rename(&tmp, path).map_err(|e| format!("{}: {e}", path.display()))
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp); // only ever our own temporary file
-    }
-    result.map(|()| true)
+        root.present().map_err(PlotError::draw)
+    })
+    .map_err(|e| e.file(path))?;
+    Ok(true)
 }
 
 /// A diverging colour scale centred on the critical value: red below, blue above. Its span is
@@ -131,8 +122,7 @@ fn panel(
     label: &str,
     cells: &[Vec<Cell>],
     scale: &Scale,
-) -> Result<(), String> {
-    let e = |e: DrawingAreaErrorKind<_>| format!("{e:?}");
+) -> Result<(), PlotError> {
     let (xe, ye) = (edges(&grid.xs), edges(&grid.ys));
     let (x0, x1) = (xe[0].min(xe[xe.len() - 1]), xe[0].max(xe[xe.len() - 1]));
     let (y0, y1) = (ye[0].min(ye[ye.len() - 1]), ye[0].max(ye[ye.len() - 1]));
@@ -142,7 +132,7 @@ fn panel(
         .x_label_area_size(40)
         .y_label_area_size(50)
         .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(e)?;
+        .map_err(PlotError::draw)?;
     chart
         .configure_mesh()
         .disable_mesh()
@@ -151,7 +141,7 @@ fn panel(
         .label_style((FONT, 13))
         .axis_desc_style((FONT, 14))
         .draw()
-        .map_err(e)?;
+        .map_err(PlotError::draw)?;
     let mut rects = Vec::new();
     for (iy, row) in cells.iter().enumerate() {
         for (ix, c) in row.iter().enumerate() {
@@ -162,7 +152,7 @@ fn panel(
             ));
         }
     }
-    chart.draw_series(rects).map_err(e)?;
+    chart.draw_series(rects).map_err(PlotError::draw)?;
     // The critical contour through the grid points.
     let segments = contour(&grid.xs, &grid.ys, cells, grid.critical);
     chart
@@ -171,7 +161,7 @@ fn panel(
                 .into_iter()
                 .map(|(a, b)| PathElement::new(vec![a, b], BLACK.stroke_width(3))),
         )
-        .map_err(e)?;
+        .map_err(PlotError::draw)?;
     // Rollovers crossed out (thicker the larger the share of samples), and broken cases marked.
     for (iy, row) in cells.iter().enumerate() {
         for (ix, c) in row.iter().enumerate() {
@@ -188,7 +178,7 @@ fn panel(
                         PathElement::new(vec![(cx - dx, cy - dy), (cx + dx, cy + dy)], style),
                         PathElement::new(vec![(cx - dx, cy + dy), (cx + dx, cy - dy)], style),
                     ])
-                    .map_err(e)?;
+                    .map_err(PlotError::draw)?;
             }
             if c.broken > 0 {
                 chart
@@ -197,7 +187,7 @@ fn panel(
                         (cx, cy),
                         (FONT, 20).into_font().color(&BLACK),
                     )])
-                    .map_err(e)?;
+                    .map_err(PlotError::draw)?;
             }
         }
     }
@@ -208,8 +198,7 @@ fn colour_bar(
     area: &DrawingArea<BitMapBackend<'_>, Shift>,
     grid: &Grid,
     scale: &Scale,
-) -> Result<(), String> {
-    let e = |e: DrawingAreaErrorKind<_>| format!("{e:?}");
+) -> Result<(), PlotError> {
     let (lo, hi) = (scale.critical - scale.span, scale.critical + scale.span);
     let mut chart = ChartBuilder::on(area)
         .margin_top(40)
@@ -217,7 +206,7 @@ fn colour_bar(
         .margin_right(10)
         .y_label_area_size(55)
         .build_cartesian_2d(0.0..1.0, lo..hi)
-        .map_err(e)?;
+        .map_err(PlotError::draw)?;
     chart
         .configure_mesh()
         .disable_mesh()
@@ -230,7 +219,7 @@ fn colour_bar(
         .label_style((FONT, 12))
         .axis_desc_style((FONT, 13))
         .draw()
-        .map_err(e)?;
+        .map_err(PlotError::draw)?;
     let steps = 64;
     chart
         .draw_series((0..steps).map(|i| {
@@ -238,13 +227,13 @@ fn colour_bar(
             let b = lo + (hi - lo) * f64::from(i + 1) / f64::from(steps);
             Rectangle::new([(0.0, a), (1.0, b)], scale.colour((a + b) / 2.0).filled())
         }))
-        .map_err(e)?;
+        .map_err(PlotError::draw)?;
     chart
         .draw_series([PathElement::new(
             vec![(0.0, scale.critical), (1.0, scale.critical)],
             BLACK.stroke_width(3),
         )])
-        .map_err(e)?;
+        .map_err(PlotError::draw)?;
     Ok(())
 }
 

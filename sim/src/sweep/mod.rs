@@ -31,9 +31,10 @@ mod spec;
 pub use results::{RESULTS_FILE, SUMMARY_FILE, results_csv, summary_markdown};
 pub use spec::{Axis, Case, Distribution, MapSpec, MonteCarlo, Sweep, SweepError, sample_seed_of};
 
-use crate::check::write_atomically;
 use crate::metrics::Status;
+use crate::record::write_atomically;
 use crate::scenario::{FIGURES, figure};
+use crate::stable::Fnv1a;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -278,7 +279,7 @@ pub struct RunReport {
 /// The sweep's fingerprint: its own description, the base scenario's text, every file its cases
 /// read (by content, so the same inputs at another path agree) and the simulator's version.
 pub fn fingerprint(sweep: &Sweep, cases: &[Case]) -> Result<String, SweepRunError> {
-    let mut h = Fnv::default();
+    let mut h = Fnv1a::new();
     h.write(env!("CARGO_PKG_VERSION").as_bytes());
     h.write(&serde_json::to_vec(sweep).unwrap_or_default());
     let read = |path: &Path| {
@@ -304,31 +305,15 @@ pub fn fingerprint(sweep: &Sweep, cases: &[Case]) -> Result<String, SweepRunErro
     }
     let mut contents: Vec<u64> = Vec::new();
     for f in &files {
-        let mut fh = Fnv::default();
+        let mut fh = Fnv1a::new();
         fh.write(&read(f)?);
-        contents.push(fh.0);
+        contents.push(fh.value());
     }
     contents.sort_unstable();
     for c in contents {
         h.write(&c.to_le_bytes());
     }
-    Ok(format!("{:016x}", h.0))
-}
-
-#[derive(Debug)]
-struct Fnv(u64);
-impl Default for Fnv {
-    fn default() -> Self {
-        Self(0xcbf2_9ce4_8422_2325)
-    }
-}
-impl Fnv {
-    fn write(&mut self, bytes: &[u8]) {
-        for b in bytes {
-            self.0 ^= u64::from(*b);
-            self.0 = self.0.wrapping_mul(0x0000_0100_0000_01b3);
-        }
-    }
+    Ok(h.hex())
 }
 
 /// The record file of case `id`.
@@ -548,8 +533,7 @@ fn remove_temporaries(dir: &Path) {
         return;
     };
     for e in entries.flatten() {
-        let name = e.file_name().to_string_lossy().into_owned();
-        if name.starts_with('.') && name.contains(".tmp-") {
+        if crate::record::is_temporary(&e.file_name().to_string_lossy()) {
             let _ = std::fs::remove_file(e.path()); // only ever our own temporary files
         }
     }
@@ -674,7 +658,7 @@ pub fn write_outputs(
     let (drawn, note) = match map::draw(sweep, records, font, &map_path) {
         Ok(true) => (true, None),
         Ok(false) => (false, Some("no two numeric axes to map".to_owned())),
-        Err(why) => (false, Some(why)),
+        Err(why) => (false, Some(why.with_causes())),
     };
     let md = summary_markdown(
         sweep,

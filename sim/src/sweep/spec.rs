@@ -30,6 +30,7 @@
 //! grid, as common random numbers) and any case can be run again alone from its overrides.
 
 use crate::scenario::{self, Problem, Scenario};
+use crate::stable::SplitMix64;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -604,12 +605,6 @@ fn label_of(v: &Value) -> String {
 /// Sample `i`'s seed: SplitMix64 of the sweep's seed mixed with the sample's number, kept to 63
 /// bits so it is also a valid scenario `seed` (TOML integers are signed).
 pub fn sample_seed_of(seed: u64, i: u64) -> u64 {
-    splitmix64(seed ^ splitmix64(i.wrapping_add(0x9e37_79b9_7f4a_7c15))) & (i64::MAX as u64)
-}
-
-fn splitmix64(x: u64) -> u64 {
-    let mut z = x.wrapping_add(0x9e37_79b9_7f4a_7c15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-    z ^ (z >> 31)
+    let mixed = SplitMix64::first(i.wrapping_add(SplitMix64::GAMMA));
+    SplitMix64::first(seed ^ mixed) & (i64::MAX as u64)
 }

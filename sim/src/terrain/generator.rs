@@ -9,12 +9,13 @@
 //! are as random as the middle. Finally the sample mean is removed and the heights are scaled so
 //! the sample RMS is exactly `σ`.
 //!
-//! Determinism: the noise comes from SplitMix64 seeded with `seed`, drawn in a fixed order, and
+//! Determinism: the noise comes from SplitMix64 ([`crate::stable`]) seeded with `seed`, drawn in a fixed order, and
 //! the arithmetic runs in a fixed order, so the same seed gives the same bits on every run on a
 //! given platform. (Box–Muller and the kernel use `ln`, `cos`, `exp` from the platform's maths
 //! library, which is the one thing that could differ between platforms.)
 
 use super::{HeightGrid, TerrainError, grid::check_shape};
+use crate::stable::SplitMix64;
 
 /// Most multiply-adds the filter may need (about a few seconds); a correlation length that spans
 /// more samples than this allows asks for a coarser grid.
@@ -116,31 +117,4 @@ fn normalise(heights: &mut [f64], rms_height_m: f64) -> Result<(), TerrainError>
         *h *= scale;
     }
     Ok(())
-}
-
-/// SplitMix64 (Steele, Lea & Flood 2014): a tiny, fast, well-mixed 64-bit generator; written
-/// out here so the stream never changes with a dependency's version.
-#[derive(Debug, Clone)]
-pub(crate) struct SplitMix64(pub(crate) u64);
-
-impl SplitMix64 {
-    pub(crate) fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in the open interval (0, 1): 53 random bits, offset by half a step.
-    fn uniform_open(&mut self) -> f64 {
-        ((self.next_u64() >> 11) as f64 + 0.5) * (1.0 / (1u64 << 53) as f64)
-    }
-
-    /// A standard normal sample (Box–Muller, one of the pair: simpler, and speed is no issue).
-    fn gaussian(&mut self) -> f64 {
-        let u1 = self.uniform_open();
-        let u2 = self.uniform_open();
-        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
-    }
 }

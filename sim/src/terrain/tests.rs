@@ -4,8 +4,8 @@ use nalgebra::{Point3, Vector3};
 use rapier3d::math::Vector;
 use rapier3d::prelude::*;
 
-use super::generator::SplitMix64;
 use super::*;
+use crate::stable::SplitMix64;
 use crate::scenario::{HeightfieldTerrain, PlaneTerrain, RoughnessGenerator};
 
 const SIDES: [Side; 2] = [Side::Left, Side::Right];

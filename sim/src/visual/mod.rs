@@ -38,6 +38,7 @@ mod shapes;
 use crate::metrics::Summary;
 use crate::run::{LogTick, ObserverError, RunObserver, RunStart};
 use crate::scenario::Scenario;
+use crate::stable::Fnv1a;
 use chassis_model::{Chassis, CylinderId};
 use rerun::RecordingStream;
 use rerun::sink::LogSink;
@@ -105,13 +106,10 @@ pub fn recording_id(scenario: &Scenario, chassis: &Chassis) -> String {
         scenario.to_toml_string().unwrap_or_default(),
         chassis.description()
     );
-    // FNV-1a, 64 bits: stable across platforms and releases, unlike std's hasher.
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in text.bytes() {
-        h ^= u64::from(b);
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    format!("run-{h:016x}")
+    // Stable across platforms and releases, unlike std's hasher.
+    let mut h = Fnv1a::new();
+    h.write(text.as_bytes());
+    format!("run-{}", h.hex())
 }
 
 /// What the recorder keeps from the start of the run.
