@@ -23,8 +23,8 @@ pub mod kinematics;
 pub mod model;
 pub mod screw;
 pub mod stability;
+pub mod standing;
 pub mod steering;
-mod validate;
 
 /// Standard gravity, m/s², the value every analysis and run of the chassis uses.
 pub const GRAVITY_M_S2: f64 = 9.81;

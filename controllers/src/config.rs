@@ -1,36 +1,13 @@
 //! Choosing a controller in a scenario: `[controller] type = "none" | "pid" | "fuzzy"`.
 
 use crate::Controller;
-use crate::fuzzy::{Fis, FisError};
+use crate::error::{ControllerError, Problem};
+use crate::fuzzy::Fis;
 use crate::fuzzy_controller::{FuzzyConfig, FuzzyController};
 use crate::none::NoControl;
 use crate::pid::{PidConfig, PidController};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
-
-/// One thing wrong with a controller configuration: the key path and what is wrong there (the
-/// same type the chassis description reports its problems with).
-pub use chassis_model::Problem;
-
-/// Why a controller could not be built.
-#[derive(Debug, thiserror::Error)]
-pub enum ControllerError {
-    #[error("the controller configuration is not valid:\n{}", chassis_model::error::bullet_list(.0))]
-    Invalid(Vec<Problem>),
-    /// The rule base could not be read; the error names the file.
-    #[error(transparent)]
-    RuleBase(#[from] FisError),
-}
-
-impl ControllerError {
-    /// The problems of an `Invalid` error (empty for the other kinds).
-    pub fn problems(&self) -> &[Problem] {
-        match self {
-            ControllerError::Invalid(p) => p,
-            ControllerError::RuleBase(_) => &[],
-        }
-    }
-}
 
 /// The scenario's `[controller]` table. Every field has a default in code; unknown keys are
 /// errors.
@@ -151,7 +128,7 @@ mod tests {
     use super::*;
     use crate::boundary::{LegKind, Observation};
     use crate::pid::OutputMode;
-    use crate::signal::Measurement;
+    use crate::signal::RegulatedSignal;
 
     /// Scenario files nest the table as `[controller]`.
     #[derive(Debug, Deserialize, Serialize)]
@@ -195,7 +172,7 @@ mod tests {
         let ControllerConfig::Fuzzy(f) = fuzzy else {
             panic!("{fuzzy:?}")
         };
-        assert_eq!(f.measurement, Measurement::RollFront);
+        assert_eq!(f.measurement, RegulatedSignal::RollFront);
         assert_eq!(f.inputs[1].scale, 1.0);
         assert_eq!(f.outputs, FuzzyConfig::default().outputs);
     }

@@ -4,9 +4,9 @@
 
 use crate::Controller;
 use crate::boundary::{Command, LegKind, Observation};
-use crate::config::{ControllerError, Problem};
+use crate::error::{ControllerError, Problem};
 use crate::fuzzy::Fis;
-use crate::signal::Measurement;
+use crate::signal::RegulatedSignal;
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
@@ -76,7 +76,7 @@ impl FuzzyOutput {
 pub struct FuzzyConfig {
     /// The rule base (`.toml` or `.fis`), relative to the scenario file's folder.
     pub rule_base: PathBuf,
-    pub measurement: Measurement,
+    pub measurement: RegulatedSignal,
     pub target: f64,
     /// One entry per rule-base input, in the rule base's input order.
     pub inputs: Vec<FuzzyInput>,
@@ -95,7 +95,7 @@ impl Default for FuzzyConfig {
     fn default() -> Self {
         FuzzyConfig {
             rule_base: PathBuf::new(),
-            measurement: Measurement::IndexWhole,
+            measurement: RegulatedSignal::IndexWhole,
             target: 0.5,
             inputs: vec![
                 FuzzyInput {

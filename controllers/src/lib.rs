@@ -14,7 +14,7 @@
 //!
 //! - A controller's error `e` is positive when the machine is less stable than wanted:
 //!   `e = target - index` for a stability index, `e = lean - target` for a frame's roll toward
-//!   the downhill side (see [`Measurement`]).
+//!   the downhill side (see [`RegulatedSignal`]).
 //! - A positive differential output `u` raises the downhill side: in every driven
 //!   left/right cylinder pair (a [`LegKind`]) the downhill-side cylinder gets `+u` (a rate in
 //!   m/s, or a length offset in m) and the uphill-side cylinder `-u`. Extending a cylinder
@@ -70,6 +70,7 @@
 
 pub mod boundary;
 mod config;
+mod error;
 pub mod fuzzy;
 mod fuzzy_controller;
 mod none;
@@ -80,14 +81,15 @@ pub use boundary::{
     Command, CylinderCommand, CylinderId, FrameState, LegKind, NUM_CYLINDERS, Observation, Side,
     WHEEL_NAMES,
 };
-pub use config::{ControllerConfig, ControllerError, Problem};
+pub use config::ControllerConfig;
+pub use error::{ControllerError, Problem};
 pub use fuzzy::{Fis, FisError};
 pub use fuzzy_controller::{
     Drive, FuzzyConfig, FuzzyController, FuzzyInput, FuzzyOutput, FuzzySignal,
 };
 pub use none::NoControl;
 pub use pid::{OutputMode, Pid, PidConfig, PidController, PidGains, PidStep};
-pub use signal::Measurement;
+pub use signal::RegulatedSignal;
 
 /// A controller: called once per control period; its command is held until the next call.
 ///

@@ -13,7 +13,7 @@
 
 use crate::Controller;
 use crate::boundary::{Command, LegKind, NUM_CYLINDERS, Observation};
-use crate::signal::Measurement;
+use crate::signal::RegulatedSignal;
 use serde::{Deserialize, Serialize};
 
 /// Immutable PID parameters.
@@ -150,7 +150,7 @@ pub enum OutputMode {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct PidConfig {
-    pub measurement: Measurement,
+    pub measurement: RegulatedSignal,
     /// Setpoint: an index (dimensionless) or a downhill lean (rad), per `measurement`.
     pub target: f64,
     pub kp: f64,
@@ -176,7 +176,7 @@ impl Default for PidConfig {
     /// cylinders' free extension speed (about 0.1 m/s at 30 L/min).
     fn default() -> Self {
         PidConfig {
-            measurement: Measurement::IndexWhole,
+            measurement: RegulatedSignal::IndexWhole,
             target: 0.5,
             kp: 0.2,
             ki: 0.05,

@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 /// positive `e` means "less stable than wanted", to be answered by raising the downhill side.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
-pub enum Measurement {
+pub enum RegulatedSignal {
     /// The whole machine's index; `e = target - index`.
     #[default]
     IndexWhole,
@@ -20,24 +20,24 @@ pub enum Measurement {
     RollRear,
 }
 
-impl Measurement {
+impl RegulatedSignal {
     /// The raw measured value (index, or downhill lean in rad).
     pub fn value(self, obs: &Observation) -> f64 {
         let up = obs.uphill_side;
         match self {
-            Measurement::IndexWhole => obs.index_whole,
-            Measurement::IndexFront => obs.index_front,
-            Measurement::IndexRear => obs.index_rear,
-            Measurement::IndexMin => obs.index_whole.min(obs.index_front).min(obs.index_rear),
-            Measurement::RollFront => obs.front.downhill_lean_rad(up),
-            Measurement::RollRear => obs.rear.downhill_lean_rad(up),
+            RegulatedSignal::IndexWhole => obs.index_whole,
+            RegulatedSignal::IndexFront => obs.index_front,
+            RegulatedSignal::IndexRear => obs.index_rear,
+            RegulatedSignal::IndexMin => obs.index_whole.min(obs.index_front).min(obs.index_rear),
+            RegulatedSignal::RollFront => obs.front.downhill_lean_rad(up),
+            RegulatedSignal::RollRear => obs.rear.downhill_lean_rad(up),
         }
     }
 
     /// +1 when a falling value is the danger (indices), -1 when a growing one is (lean).
     pub fn orientation(self) -> f64 {
         match self {
-            Measurement::RollFront | Measurement::RollRear => -1.0,
+            RegulatedSignal::RollFront | RegulatedSignal::RollRear => -1.0,
             _ => 1.0,
         }
     }

@@ -232,7 +232,7 @@ fn static_tilt_below_target_with_uphill_left_extends_the_right_cylinders() {
 #[test]
 fn roll_error_leaning_downhill_raises_the_downhill_side() {
     let config = PidConfig {
-        measurement: Measurement::RollRear,
+        measurement: RegulatedSignal::RollRear,
         target: 0.0,
         groups: vec![LegKind::Rear],
         rate_limit_per_s: f64::INFINITY,

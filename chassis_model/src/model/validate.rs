@@ -1,10 +1,8 @@
 //! Validation of a chassis description: every problem, each with its key path.
 
+use super::{Side, Tyre, bogie_mechanism, front_mechanism, inertials, rear_mechanism, total_mass};
 use crate::description::{ChassisDescription, MassProps, WaistAxis};
 use crate::error::Problem;
-use crate::model::{
-    Side, Tyre, bogie_mechanism, front_mechanism, inertials, rear_mechanism, total_mass,
-};
 
 /// The mounting triangle must stay this far from folding flat over the swing range.
 const MIN_INCLUDED_ANGLE_DEG: f64 = 5.0;

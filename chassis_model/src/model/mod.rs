@@ -1,4 +1,5 @@
-//! The validated, frozen chassis: the description plus what follows from it.
+//! The validated, frozen chassis: the description plus what follows from it, and the
+//! description's validation (`validate`), which reports every problem with its key path.
 
 use crate::cylinder::{CylinderRatings, SwingMechanism};
 use crate::description::{ChassisDescription, CylinderMount, MassProps, WaistAxis};
@@ -6,8 +7,10 @@ use crate::error::ChassisError;
 use nalgebra::Vector2;
 use std::path::Path;
 
+mod validate;
+
 /// The shipped chassis description, embedded so the binary works from any directory.
-pub const DEFAULT_CHASSIS_TOML: &str = include_str!("../../assets/chassis/forest_6wl.toml");
+pub const DEFAULT_CHASSIS_TOML: &str = include_str!("../../../assets/chassis/forest_6wl.toml");
 /// The name the embedded description reports errors under.
 pub const DEFAULT_CHASSIS_NAME: &str = "assets/chassis/forest_6wl.toml";
 
@@ -240,7 +243,7 @@ impl Chassis {
 
     /// Validate a description already in memory.
     pub fn from_description(desc: ChassisDescription, source: &str) -> Result<Self, ChassisError> {
-        let problems = crate::validate::problems(&desc);
+        let problems = validate::problems(&desc);
         if !problems.is_empty() {
             return Err(ChassisError::Invalid {
                 file: source.to_string(),

@@ -1,0 +1,27 @@
+//! What can be wrong with a controller: its configuration, or its rule base.
+
+use crate::fuzzy::FisError;
+
+/// One thing wrong with a controller configuration: the key path and what is wrong there (the
+/// same type the chassis description reports its problems with).
+pub use chassis_model::Problem;
+
+/// Why a controller could not be built.
+#[derive(Debug, thiserror::Error)]
+pub enum ControllerError {
+    #[error("the controller configuration is not valid:\n{}", chassis_model::error::bullet_list(.0))]
+    Invalid(Vec<Problem>),
+    /// The rule base could not be read; the error names the file.
+    #[error(transparent)]
+    RuleBase(#[from] FisError),
+}
+
+impl ControllerError {
+    /// The problems of an `Invalid` error (empty for the other kinds).
+    pub fn problems(&self) -> &[Problem] {
+        match self {
+            ControllerError::Invalid(p) => p,
+            ControllerError::RuleBase(_) => &[],
+        }
+    }
+}
