@@ -1,6 +1,9 @@
-//! The simulator of the six wheel-legged forest chassis: it builds the physics world from a
-//! chassis description and a scenario, steps it (sense → control → actuate → physics → metrics →
-//! record) and writes the results.
+//! The simulator of the six wheel-legged forest chassis, as a library: it builds the physics
+//! world from a chassis description and a scenario, steps it (settle, then each step: control
+//! tick → actuate → physics step → log tick) and writes the results. Its tools (the
+//! `chassis-sim` command line, the regression harness, sweeps, the paper comparison and the
+//! Rerun viewer output) are the `sim_tools` package, so embedding the simulator builds none of
+//! their dependencies.
 //!
 //! The pure parts need no physics world:
 //! - [`scenario`]: the strict TOML scenario format (layered defaults, file and `--set`
@@ -9,17 +12,17 @@
 //!   stroke limits);
 //! - [`terrain`]: the slope plane or heightfield, its height and frame queries, the height-file
 //!   format and the seeded roughness generator (and, with a rapier world, [`terrain::insert_ground`]);
-//! - [`metrics`]: the per-step stability measures, lift-off and rollover detection and the run
-//!   summary, from plain sampled data;
-//! - [`record`]: the time-series CSV (units in the header, every value hashed) and the atomic
-//!   `summary.json`.
-//!
-//! [`check`] is the regression harness: it runs the scenarios that carry an `[expect]` table
-//! and reports which expectations hold; [`report`] runs the paper's cases and writes the
-//! comparison with the paper (markdown and PNG plots).
+//! - [`metrics`]: the per-step stability measures, the lift-off, rollover and manoeuvre
+//!   detectors and the run summary with its list of figures, from plain sampled data;
+//! - [`record`]: the time-series CSV (units in the header, every value hashed) and its reader,
+//!   the atomic `summary.json` and the atomic file replacement every rewritten result uses;
+//! - [`stable`]: the one hash (FNV-1a) and the one seeded generator (SplitMix64), whose output
+//!   never changes with a dependency.
 //!
 //! [`vehicle`] is the Rapier model of the machine: bodies placed by the kinematics, the joints,
-//! and reading joint angles and wheel loads back.
+//! and reading joint angles and wheel loads back. [`run`] is the step loop over it, in named
+//! stages, and [`run::prepare`], the one way a scenario is made ready to run (its chassis
+//! loaded, the scenario checked against the chassis' limits, its controller built).
 //!
 //! ```
 //! let scenario = sim::scenario::Scenario::default_embedded();
@@ -28,16 +31,11 @@
 //! assert_eq!(speed_at_start, 0.0);
 //! ```
 
-pub mod check;
 pub mod hydraulics;
 pub mod metrics;
-pub mod plot;
 pub mod record;
-pub mod report;
 pub mod run;
 pub mod scenario;
 pub mod stable;
-pub mod sweep;
 pub mod terrain;
 pub mod vehicle;
-pub mod visual;

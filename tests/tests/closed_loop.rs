@@ -9,14 +9,7 @@
 
 use chassis_model::{Chassis, CylinderId};
 use sim::metrics::Summary;
-use sim::scenario::Scenario;
-use std::path::{Path, PathBuf};
-
-fn paper(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../scenarios/paper")
-        .join(name)
-}
+use std::path::PathBuf;
 
 struct Run {
     summary: Summary,
@@ -24,11 +17,9 @@ struct Run {
 }
 
 fn run(file: &str, sets: &[String], out: &str) -> Run {
-    let chassis = Chassis::default_asset().expect("shipped chassis");
-    let s = Scenario::load(paper(file), sets).expect("scenario");
-    let controller = s.controller.build(Path::new(".")).expect("controller");
+    let s = chassis_tests::scenario(&format!("scenarios/paper/{file}"), sets);
     let dir = std::env::temp_dir().join(out);
-    let summary = sim::run::run(&s, &chassis, controller, &dir).expect("the run starts");
+    let summary = chassis_tests::run(&s, &chassis_tests::chassis(), &dir);
     assert_eq!(summary.status, sim::metrics::Status::Completed, "{file}");
     Run { summary, dir }
 }
@@ -37,15 +28,8 @@ fn run(file: &str, sets: &[String], out: &str) -> Run {
 fn assert_cylinders_within_limits(r: &Run) {
     let chassis = Chassis::default_asset().expect("shipped chassis");
     let ratings = chassis.ratings();
-    let mut reader =
-        csv::Reader::from_path(r.dir.join(sim::record::TIMESERIES_FILE)).expect("time series");
-    let header = reader.headers().expect("header").clone();
-    let column = |name: String| {
-        header
-            .iter()
-            .position(|h| h == name)
-            .unwrap_or_else(|| panic!("no column {name}"))
-    };
+    let series = chassis_tests::timeseries(&r.dir);
+    let column = |name: String| chassis_tests::column(&series, &name);
     let columns: Vec<(CylinderId, usize, usize)> = CylinderId::ALL
         .iter()
         .map(|&id| {
@@ -56,9 +40,8 @@ fn assert_cylinders_within_limits(r: &Run) {
             )
         })
         .collect();
-    for row in reader.records() {
-        let row = row.expect("row");
-        let value = |i: usize| row[i].parse::<f64>().expect("a number");
+    for row in &series.rows {
+        let value = |i: usize| row[i];
         for &(id, length, force) in &columns {
             let (lo, hi) = chassis.mechanism(id.kind).stroke_limits();
             let (l, f) = (value(length), value(force));

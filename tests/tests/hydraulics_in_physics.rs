@@ -4,7 +4,6 @@
 use chassis_model::{Chassis, CylinderId, LegKind, Side};
 use controllers::{Command, Controller, CylinderCommand, Observation};
 use sim::scenario::Scenario;
-use std::path::PathBuf;
 
 /// A controller that always says the same thing.
 #[derive(Debug)]
@@ -21,8 +20,10 @@ impl Controller for Scripted {
 }
 
 fn park(seconds: f64) -> Scenario {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios/examples/park.toml");
-    Scenario::load(path, &[format!("manoeuvre.duration_s={seconds}")]).expect("scenario")
+    chassis_tests::scenario(
+        "scenarios/examples/park.toml",
+        &[format!("manoeuvre.duration_s={seconds}")],
+    )
 }
 
 fn run(
@@ -33,22 +34,8 @@ fn run(
 ) -> (sim::metrics::Summary, Vec<Vec<f64>>, Vec<String>) {
     let dir = std::env::temp_dir().join(out);
     let summary = sim::run::run(scenario, chassis, Box::new(Scripted(command)), &dir).expect("run");
-    let text = std::fs::read_to_string(dir.join("timeseries.csv")).expect("csv");
-    let mut lines = text.lines();
-    let header: Vec<String> = lines
-        .next()
-        .expect("header")
-        .split(',')
-        .map(String::from)
-        .collect();
-    let rows = lines
-        .map(|l| {
-            l.split(',')
-                .map(|v| v.parse().unwrap_or(f64::NAN))
-                .collect()
-        })
-        .collect();
-    (summary, rows, header)
+    let series = chassis_tests::timeseries(&dir);
+    (summary, series.rows, series.columns)
 }
 
 fn column(header: &[String], name: &str) -> usize {

@@ -1,44 +1,31 @@
 //! Whole runs through the step loop: reproducibility and the files a run leaves behind.
 
-use chassis_model::Chassis;
+use chassis_tests::{chassis, column, scenario, timeseries};
 use sim::scenario::Scenario;
-use std::path::PathBuf;
 
-fn example(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../scenarios/examples")
-        .join(name)
-}
+const PARK: &str = "scenarios/examples/park.toml";
 
 fn run(scenario: &Scenario, out: &str) -> sim::metrics::Summary {
-    let chassis = Chassis::default_asset().expect("shipped chassis");
-    let controller = scenario
-        .controller
-        .build(std::path::Path::new("."))
-        .expect("controller");
-    let dir = std::env::temp_dir().join(out);
-    sim::run::run(scenario, &chassis, controller, &dir).expect("the run starts")
+    chassis_tests::run(scenario, &chassis(), &std::env::temp_dir().join(out))
 }
 
 /// Same scenario, same binary, same bits: the hash covers every logged number.
 #[test]
 fn the_same_scenario_twice_gives_the_same_result_hash() {
-    let s = Scenario::load(example("park.toml"), &["manoeuvre.duration_s=1.5".into()])
-        .expect("scenario");
+    let s = scenario(PARK, &["manoeuvre.duration_s=1.5".into()]);
     let a = run(&s, "chassis_runs_determinism_a");
     let b = run(&s, "chassis_runs_determinism_b");
     assert_eq!(a.status, sim::metrics::Status::Completed);
     assert!(a.result_hash.is_some());
     assert_eq!(a.result_hash, b.result_hash);
     // A different seed-free change (the slope) must change the numbers.
-    let other = Scenario::load(
-        example("park.toml"),
+    let other = scenario(
+        PARK,
         &[
             "manoeuvre.duration_s=1.5".into(),
             "terrain.slope_deg=20".into(),
         ],
-    )
-    .expect("scenario");
+    );
     assert_ne!(
         run(&other, "chassis_runs_determinism_c").result_hash,
         a.result_hash
@@ -48,17 +35,15 @@ fn the_same_scenario_twice_gives_the_same_result_hash() {
 /// A parked machine on the shipped slope: every wheel loaded, nothing rolls, the files are there.
 #[test]
 fn a_parked_run_writes_its_results_and_stays_upright() {
-    let s =
-        Scenario::load(example("park.toml"), &["manoeuvre.duration_s=2".into()]).expect("scenario");
+    let s = scenario(PARK, &["manoeuvre.duration_s=2".into()]);
     let summary = run(&s, "chassis_runs_park");
     let dir = std::env::temp_dir().join("chassis_runs_park");
     for f in ["timeseries.csv", "summary.json", "scenario.toml"] {
         assert!(dir.join(f).is_file(), "{f} missing");
     }
     assert!(!summary.rollover);
-    let header = std::fs::read_to_string(dir.join("timeseries.csv")).expect("csv");
-    let header = header.lines().next().expect("header");
-    assert!(header.starts_with("time_s,") && header.contains("load_w1_n"));
+    let columns = timeseries(&dir).columns;
+    assert!(columns[0] == "time_s" && columns.iter().any(|c| c == "load_w1_n"));
     // The resolved scenario reloads to the same scenario.
     let again = Scenario::load(dir.join("scenario.toml"), &[]).expect("resolved scenario reloads");
     assert_eq!(again.manoeuvre, s.manoeuvre);
@@ -70,35 +55,24 @@ fn a_parked_run_writes_its_results_and_stays_upright() {
 /// steps at this speed; the radial tyre spring is what keeps them down.)
 #[test]
 fn at_a_steady_9_m_s_straight_every_wheel_stays_loaded() {
-    let paper = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../scenarios/paper/drive_turn_30deg_9ms.toml");
-    let s = Scenario::load(
-        paper,
+    let s = scenario(
+        "scenarios/paper/drive_turn_30deg_9ms.toml",
         &[
             "terrain.slope_deg=0".into(),
             "manoeuvre.articulation_deg=0".into(),
             "manoeuvre.turn_start_s=11".into(),
             "manoeuvre.duration_s=12".into(),
         ],
-    )
-    .expect("scenario");
+    );
     let summary = run(&s, "chassis_runs_straight9");
     assert!(!summary.rollover);
-    let text =
-        std::fs::read_to_string(std::env::temp_dir().join("chassis_runs_straight9/timeseries.csv"))
-            .expect("csv");
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
-    let col = |n: &str| header.iter().position(|h| *h == n).expect("column");
+    let series = timeseries(&std::env::temp_dir().join("chassis_runs_straight9"));
+    let col = |n: &str| column(&series, n);
     let (t, v) = (col("time_s"), col("speed_m_s"));
     let loads: Vec<usize> = (1..=6).map(|k| col(&format!("load_w{k}_n"))).collect();
     let threshold = s.rollover.liftoff_threshold_n;
     let (mut steady, mut unloaded) = (0, 0);
-    for line in lines {
-        let r: Vec<f64> = line
-            .split(',')
-            .map(|x| x.parse().unwrap_or(f64::NAN))
-            .collect();
+    for r in &series.rows {
         // The acceleration ends at 6 s. The load transfer it causes unloads the bogies' front
         // tyres while the front frame pitches up on the free waist pitch (physics, and in the
         // CSV); that oscillation takes about 2 s to die out, so steady driving starts at 8 s.

@@ -4,9 +4,8 @@ use chassis_model::description::WaistAxis;
 use chassis_model::stability::{support_polygon, tilt_table_angle, tilt_table_tip_angle};
 use chassis_model::{Chassis, Kinematics, Pose, Side, Tyre};
 use nalgebra::{Point3, Vector3};
+use sim::record::Timeseries;
 use sim::run::{LogTick, ObserverError, RunObserver, RunStart};
-use sim::scenario::Scenario;
-use std::path::PathBuf;
 
 /// The shipped chassis with a rigid waist (pitch and roll locked) and grippy tyres: the
 /// machine the tilt table's closed form describes, and one that tips before it slides.
@@ -76,17 +75,14 @@ fn tilt_table_observed(
     articulation_deg: f64,
     observer: &mut dyn RunObserver,
 ) -> sim::metrics::Summary {
-    let path =
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios/examples/tilt_table.toml");
-    let s = Scenario::load(
-        path,
+    let s = chassis_tests::scenario(
+        "scenarios/examples/tilt_table.toml",
         &[
             "terrain.friction=1.2".into(),
             "manoeuvre.max_tilt_deg=45".into(),
             format!("manoeuvre.articulation_deg={articulation_deg}"),
         ],
-    )
-    .expect("scenario");
+    );
     let controller = s
         .controller
         .build(std::path::Path::new("."))
@@ -368,39 +364,26 @@ fn steady_circle_lift_off_matches_g_r_d_over_h() {
         w * lever * lever
     );
 
-    let path =
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios/examples/steady_circle.toml");
-    let s = Scenario::load(
-        path,
+    let s = chassis_tests::scenario(
+        "scenarios/examples/steady_circle.toml",
         &[format!("manoeuvre.articulation_deg={articulation}")],
-    )
-    .expect("scenario");
-    let controller = s
-        .controller
-        .build(std::path::Path::new("."))
-        .expect("controller");
+    );
     let dir = std::env::temp_dir().join("chassis_validation_circle");
-    let summary = sim::run::run(&s, &chassis, controller, &dir).expect("run");
+    let summary = chassis_tests::run(&s, &chassis, &dir);
     let lift_speed = summary
         .circle_liftoff_speed_m_s
         .expect("the inner side lifted");
 
     // The CM's path over the last 1.5 s before lift-off, from the time series.
-    let mut reader = csv::Reader::from_path(dir.join(sim::record::TIMESERIES_FILE)).expect("csv");
-    let header = reader.headers().expect("header").clone();
-    let col = |n: &str| header.iter().position(|h| h == n).expect("column");
-    let (ct, cx, cy, cs) = (
-        col("time_s"),
-        col("cm_x_m"),
-        col("cm_y_m"),
-        col("speed_m_s"),
-    );
-    let rows: Vec<[f64; 4]> = reader
-        .records()
-        .map(|r| {
-            let r = r.expect("row");
-            [ct, cx, cy, cs].map(|i| r[i].parse::<f64>().expect("number"))
-        })
+    let series = Timeseries::read_columns(
+        &dir.join(sim::record::TIMESERIES_FILE),
+        &["time_s", "cm_x_m", "cm_y_m", "speed_m_s"],
+    )
+    .expect("the time series");
+    let rows: Vec<[f64; 4]> = series
+        .rows
+        .iter()
+        .map(|r| [r[0], r[1], r[2], r[3]])
         .collect();
     let lift = rows
         .iter()

@@ -3,8 +3,11 @@
 //!
 //! The step loop fills a [`Sample`] once per logged step and hands it to
 //! [`MetricsState::step`], which evaluates the [`Metrics`] row (pure: [`evaluate`]), runs the
-//! detectors and updates the [`Summary`]. The row then goes to the recorder
-//! ([`crate::record::TimeseriesWriter`]).
+//! lift-off and rollover detectors and updates the [`Summary`]. The row then goes to the
+//! recorder (`record::TimeseriesWriter`) and to the manoeuvre's own detectors
+//! ([`ManoeuvreDetector`]: the tilt table's lift-off and tip, the steady circle's lift-off). The
+//! summary owns the list of its numeric figures ([`FIGURES`], [`figure`]), which `[expect]`
+//! tables bound and sweeps tabulate.
 //!
 //! Measures, all with `chassis_model::stability`:
 //! - the paper's index about the downhill tilt axis (`Chassis::tilt_axis`, tyres 2–6 when the
@@ -22,15 +25,17 @@
 mod attitude;
 mod detect;
 mod hash;
+mod manoeuvre;
 mod summary;
 
 pub use attitude::Attitude;
 pub use detect::{LiftoffDetector, LiftoffEvent, RolloverCause, RolloverDetector, RolloverEvent};
 pub use hash::ResultHasher;
-pub use summary::{SaturationCount, SaturationCounts, Status, Summary};
+pub use manoeuvre::{ManoeuvreDetector, TILT_RUN_ON_S, Watch, side_load_n};
+pub(crate) use summary::with_numeric_figures;
+pub use summary::{FIGURES, SaturationCount, SaturationCounts, Status, Summary, figure};
 
 use crate::hydraulics::Saturation;
-use crate::scenario::Rollover;
 use chassis_model::stability::{self, EdgeStability};
 use chassis_model::{Chassis, FrameId, Side, Tyre};
 use nalgebra::{Point3, UnitQuaternion, Vector3};
@@ -51,13 +56,20 @@ pub struct MetricsConfig {
 }
 
 impl MetricsConfig {
-    pub fn new(chassis: &Chassis, rollover: &Rollover) -> Self {
+    /// The chassis' tilt axes with the lift-off and rollover criteria (a scenario's
+    /// `[rollover]` table: `scenario::Rollover::metrics_config`).
+    pub fn new(
+        chassis: &Chassis,
+        liftoff_threshold_n: f64,
+        liftoff_debounce_s: f64,
+        roll_limit_deg: f64,
+    ) -> Self {
         Self {
             tilt_axis_right_downhill: chassis.tilt_axis(Side::Right),
             tilt_axis_left_downhill: chassis.tilt_axis(Side::Left),
-            liftoff_threshold_n: rollover.liftoff_threshold_n,
-            liftoff_debounce_s: rollover.liftoff_debounce_s,
-            roll_limit_rad: rollover.roll_limit_deg.to_radians(),
+            liftoff_threshold_n,
+            liftoff_debounce_s,
+            roll_limit_rad: roll_limit_deg.to_radians(),
         }
     }
 
@@ -305,7 +317,7 @@ fn sliver(points: &[Point3<f64>], hull: &[usize], normal: &Vector3<f64>) -> Opti
 
 /// What one logged step produced.
 #[derive(Debug, Clone, PartialEq)]
-pub struct StepReport {
+pub struct StepOutcome {
     pub metrics: Metrics,
     /// Lift-offs confirmed on this step, in tyre order.
     pub liftoffs: Vec<LiftoffEvent>,
@@ -336,7 +348,7 @@ impl MetricsState {
     }
 
     /// Evaluate one logged step, run the detectors and update the summary.
-    pub fn step(&mut self, config: &MetricsConfig, sample: &Sample) -> StepReport {
+    pub fn step(&mut self, config: &MetricsConfig, sample: &Sample) -> StepOutcome {
         let metrics = evaluate(config, sample);
         let liftoffs = self.liftoff.update(metrics.time_s, &metrics.load_n);
         let rollover = self.rollover.update(
@@ -346,7 +358,7 @@ impl MetricsState {
             sample.body_ground_contact.as_deref(),
         );
         self.summary.observe(&metrics, &liftoffs, rollover.as_ref());
-        StepReport {
+        StepOutcome {
             metrics,
             liftoffs,
             rollover,

@@ -107,6 +107,47 @@ pub struct Summary {
     pub result_hash: Option<String>,
 }
 
+/// Calls `$then!` with the summary's numeric figures: the fields an `[expect]` table may bound,
+/// a sweep tabulates and the convergence check compares, in that order. The one list of them.
+macro_rules! with_numeric_figures {
+    ($then:ident) => {
+        $then!(
+            min_index,
+            min_index_time_s,
+            min_index_front,
+            min_index_rear,
+            min_index_polygon,
+            max_abs_ltr,
+            first_liftoff_s,
+            first_liftoff_tyre,
+            rollover_time_s,
+            max_cylinder_force_n,
+            wheel_unloaded_fraction,
+            tilt_liftoff_deg,
+            tilt_tip_deg,
+            circle_liftoff_speed_m_s,
+        );
+    };
+}
+pub(crate) use with_numeric_figures;
+
+macro_rules! numeric_figures {
+    ($($name:ident),* $(,)?) => {
+        /// The summary's numeric figures, by field name, in the order they are checked and
+        /// tabulated.
+        pub const FIGURES: &[&str] = &[$(stringify!($name)),*];
+
+        /// The summary's value of a numeric figure (`None` for an unknown name).
+        pub fn figure(summary: &Summary, name: &str) -> Option<Option<f64>> {
+            match name {
+                $(stringify!($name) => Some(summary.$name.map(f64::from)),)*
+                _ => None,
+            }
+        }
+    };
+}
+with_numeric_figures!(numeric_figures);
+
 impl Default for Summary {
     fn default() -> Self {
         Self::new()

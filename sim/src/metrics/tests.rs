@@ -12,7 +12,8 @@ const H: f64 = 0.6;
 
 pub(crate) fn config() -> MetricsConfig {
     let chassis = Chassis::default_asset().expect("the shipped chassis is valid");
-    let c = MetricsConfig::new(&chassis, &Rollover::default());
+    // The `[rollover]` defaults: 50 N, 0.05 s, 45°.
+    let c = MetricsConfig::new(&chassis, 50.0, 0.05, 45.0);
     assert_eq!(c.tilt_axis(Side::Right).map(|t| t.number), [2, 6]);
     c
 }

@@ -31,8 +31,8 @@ mod timeseries;
 #[cfg(test)]
 mod tests;
 
-pub use columns::{SAT_FORCE, SAT_SPEED, SAT_STROKE, metric_columns, metric_values};
 pub use atomic::{is_temporary, replace_file, temp_path, write_atomically};
+pub use columns::{SAT_FORCE, SAT_SPEED, SAT_STROKE, metric_columns, metric_values};
 pub use summary_file::{SUMMARY_FILE, write_json_atomically, write_summary};
 pub use timeseries::{
     DEFAULT_FLUSH_EVERY_ROWS, TIMESERIES_FILE, Timeseries, TimeseriesWriter, parse_cell,

@@ -2,8 +2,8 @@
 //! description once, every logged step, and the outcome. Plain data and the world's body poses;
 //! no viewer type crosses this boundary.
 
-use super::setup::{World, pose_of};
-use crate::metrics::{Sample, StepReport, Summary};
+use super::world::World;
+use crate::metrics::{Sample, StepOutcome, Summary};
 use crate::scenario::Scenario;
 use crate::terrain::Terrain;
 use chassis_model::{BodyId, Chassis};
@@ -27,7 +27,7 @@ pub struct RunStart<'a> {
 pub struct LogTick<'a> {
     pub time_s: f64,
     pub sample: &'a Sample,
-    pub report: &'a StepReport,
+    pub outcome: &'a StepOutcome,
     /// The row's values after the metric columns (targets, controller signals), in column order.
     pub extra: &'a [f64],
     world: &'a World<'a>,
@@ -37,14 +37,14 @@ impl<'a> LogTick<'a> {
     pub(crate) fn new(
         time_s: f64,
         sample: &'a Sample,
-        report: &'a StepReport,
+        outcome: &'a StepOutcome,
         extra: &'a [f64],
         world: &'a World<'a>,
     ) -> Self {
         Self {
             time_s,
             sample,
-            report,
+            outcome,
             extra,
             world,
         }
@@ -52,7 +52,7 @@ impl<'a> LogTick<'a> {
 
     /// A body's world pose now.
     pub fn pose(&self, id: BodyId) -> Isometry3<f64> {
-        pose_of(self.world, id)
+        self.world.pose(id)
     }
 }
 

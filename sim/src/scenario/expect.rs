@@ -18,7 +18,6 @@ use serde::de::{self, Deserializer, MapAccess, Visitor};
 use serde::{Deserialize, Serialize, Serializer};
 
 use super::error::Problem;
-use crate::metrics::Summary;
 
 /// A bound on one numeric summary figure.
 #[derive(Debug, Clone, PartialEq)]
@@ -229,8 +228,8 @@ impl Golden {
     }
 }
 
-/// Declares the numeric figures of [`Expect`] once: the field, its summary value.
-macro_rules! figures {
+/// Declares [`Expect`] with a bound for each of the summary's numeric figures.
+macro_rules! expect_table {
     ($($name:ident),* $(,)?) => {
         /// What a run must show. Every key is a field of `summary.json`.
         #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -247,11 +246,8 @@ macro_rules! figures {
             pub golden: Option<Golden>,
         }
 
-        /// The numeric figures `[expect]` may bound, in the order they are checked.
-        pub const FIGURES: &[&str] = &[$(stringify!($name)),*];
-
         impl Expect {
-            /// The numeric bounds given, in [`FIGURES`] order.
+            /// The numeric bounds given, in [`crate::metrics::FIGURES`] order.
             pub fn bounds(&self) -> Vec<(&'static str, &Bound)> {
                 let mut out = Vec::new();
                 $(
@@ -262,33 +258,9 @@ macro_rules! figures {
                 out
             }
         }
-
-        /// The summary's value of a numeric figure (`None` for an unknown name).
-        pub fn figure(summary: &Summary, name: &str) -> Option<Option<f64>> {
-            match name {
-                $(stringify!($name) => Some(summary.$name.map(f64::from)),)*
-                _ => None,
-            }
-        }
     };
 }
-
-figures!(
-    min_index,
-    min_index_time_s,
-    min_index_front,
-    min_index_rear,
-    min_index_polygon,
-    max_abs_ltr,
-    first_liftoff_s,
-    first_liftoff_tyre,
-    rollover_time_s,
-    max_cylinder_force_n,
-    wheel_unloaded_fraction,
-    tilt_liftoff_deg,
-    tilt_tip_deg,
-    circle_liftoff_speed_m_s,
-);
+crate::metrics::with_numeric_figures!(expect_table);
 
 impl Expect {
     /// Whether anything is expected at all.

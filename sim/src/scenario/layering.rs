@@ -98,7 +98,7 @@ impl Override {
 
 /// The text as one TOML value (`9`, `true`, `"x"`, `[1, 2]`, `{ type = "park" }`), or else the
 /// text itself as a string (`uphill`, `some name`).
-pub(crate) fn parse_value(raw: &str) -> Value {
+pub fn parse_value(raw: &str) -> Value {
     let wrapped = format!("v = {raw}");
     match wrapped.parse::<Table>() {
         Ok(mut t) if t.len() == 1 => t.remove("v").unwrap_or_else(|| Value::String(raw.into())),
@@ -131,7 +131,7 @@ fn a_type(v: &Value) -> &'static str {
 }
 
 /// Parse the document, reporting syntax errors with line and column.
-pub(crate) fn parse_document(text: &str, file: &str) -> Result<Table, ScenarioError> {
+pub fn parse_document(text: &str, file: &str) -> Result<Table, ScenarioError> {
     text.parse::<Table>().map_err(|e| {
         let (line, column) = e
             .span()
@@ -180,7 +180,7 @@ pub(crate) fn deserialize(table: &Table) -> Result<Scenario, Vec<Problem>> {
 
 /// Deserialize any strict table (a sweep file, say) the way a scenario is: the first serde error
 /// becomes a problem at its key path, in the same plain words.
-pub(crate) fn deserialize_strict<T: DeserializeOwned>(table: &Table) -> Result<T, Problem> {
+pub fn deserialize_strict<T: DeserializeOwned>(table: &Table) -> Result<T, Problem> {
     serde_path_to_error::deserialize::<_, T>(table.clone())
         .map_err(|e| problem(&key_path(e.path()), e.inner().message()))
 }

@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use chassis_model::Side;
 
-use super::sections::Terrain;
+use super::sections::TerrainConfig;
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "type", rename_all = "snake_case")]
@@ -133,7 +133,7 @@ impl Manoeuvre {
 
     /// Length of the run on `terrain`, s: a tilt table tilts from the terrain's slope to
     /// `max_tilt_deg`, a steady circle ramps to `max_speed_m_s`, the others say how long.
-    pub fn duration_s(&self, terrain: &Terrain) -> f64 {
+    pub fn duration_s(&self, terrain: &TerrainConfig) -> f64 {
         match self {
             Self::DriveTurn(m) => m.duration_s,
             Self::TiltTable(m) => {
@@ -158,7 +158,7 @@ impl Manoeuvre {
     /// Articulation target at time `t_s`, radians, positive left. A drive_turn's direction
     /// depends on which side of `terrain` is uphill; its ramp is rate-limited from 0 at
     /// `turn_start_s`.
-    pub fn target_articulation_rad(&self, t_s: f64, terrain: &Terrain) -> f64 {
+    pub fn target_articulation_rad(&self, t_s: f64, terrain: &TerrainConfig) -> f64 {
         let uphill: Side = terrain.uphill_side();
         let deg = match self {
             Self::DriveTurn(m) => {
@@ -179,7 +179,7 @@ impl Manoeuvre {
     /// Ground tilt about x at time `t_s`, radians, rising toward the uphill side: the terrain's
     /// slope, except on a tilt table where it grows from there at `rate_deg_s` after `settle_s`
     /// up to `max_tilt_deg`.
-    pub fn ground_tilt_rad(&self, t_s: f64, terrain: &Terrain) -> f64 {
+    pub fn ground_tilt_rad(&self, t_s: f64, terrain: &TerrainConfig) -> f64 {
         let slope_deg = terrain.slope_deg();
         let deg = match self {
             Self::TiltTable(m) => {
@@ -206,8 +206,8 @@ mod tests {
     use super::*;
     use crate::scenario::sections::PlaneTerrain;
 
-    fn plane(slope_deg: f64, uphill_side: Side) -> Terrain {
-        Terrain::Plane(PlaneTerrain {
+    fn plane(slope_deg: f64, uphill_side: Side) -> TerrainConfig {
+        TerrainConfig::Plane(PlaneTerrain {
             slope_deg,
             uphill_side,
             ..PlaneTerrain::default()

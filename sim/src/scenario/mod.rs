@@ -37,18 +37,19 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 pub use error::{Problem, ScenarioError};
-pub use expect::{Bound, Expect, FIGURES, Golden, RangeBound, Tolerance, figure};
+pub use expect::{Bound, Expect, Golden, RangeBound, Tolerance};
 pub use manoeuvre::{DriveTurn, Manoeuvre, Park, SteadyCircle, TiltTable, Turn};
 pub use sections::{
     ControllerConfig, HeightfieldSource, HeightfieldTerrain, Output, PlaneTerrain, Rollover,
-    RoughnessGenerator, Terrain, Timing,
+    RoughnessGenerator, TerrainConfig, Timing,
 };
 pub use validate::{
     Limits, MAX_DURATION_S, MAX_HEIGHTFIELD_SAMPLES, MAX_SLOPE_DEG, MAX_SPEED_M_S, MAX_TILT_DEG,
 };
 
 pub use layering::{FILE_KEYS, absolutize_file_keys};
-pub(crate) use layering::{deserialize_strict, parse_document, parse_value};
+/// The layering's reader, for formats built on it (a sweep file's `set` and axes).
+pub use layering::{deserialize_strict, parse_document, parse_value};
 
 use layering::Override;
 
@@ -72,7 +73,7 @@ pub struct Scenario {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub chassis: Option<PathBuf>,
     #[serde(default)]
-    pub terrain: Terrain,
+    pub terrain: TerrainConfig,
     pub manoeuvre: Manoeuvre,
     #[serde(default)]
     pub controller: ControllerConfig,
@@ -202,7 +203,7 @@ impl Scenario {
                 Err(m) => problems.push(Problem::new("chassis", m)),
             }
         }
-        if let Terrain::Heightfield(h) = &mut self.terrain {
+        if let TerrainConfig::Heightfield(h) = &mut self.terrain {
             match &mut h.source {
                 HeightfieldSource::File(path) => match layering::resolve_path(path, base_dir) {
                     Ok(p) => *path = p,

@@ -10,20 +10,20 @@ use serde::{Deserialize, Serialize};
 /// `uphill_side` of a machine facing +x: `"left"` (+y, the default) or `"right"` (−y).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "type", rename_all = "snake_case")]
-pub enum Terrain {
+pub enum TerrainConfig {
     /// An infinite inclined plane.
     Plane(PlaneTerrain),
     /// Heights over an inclined plane, from a file or a seeded generator.
     Heightfield(HeightfieldTerrain),
 }
 
-impl Default for Terrain {
+impl Default for TerrainConfig {
     fn default() -> Self {
         Self::Plane(PlaneTerrain::default())
     }
 }
 
-impl Terrain {
+impl TerrainConfig {
     pub fn slope_deg(&self) -> f64 {
         match self {
             Self::Plane(p) => p.slope_deg,
@@ -182,6 +182,21 @@ pub struct Rollover {
     /// read as an instant of rollover; the manoeuvre itself (turn-in, roll, load transfer) is
     /// slower than 2 Hz.
     pub accel_filter_hz: f64,
+}
+
+impl Rollover {
+    /// The metrics' configuration for `chassis` under these criteria.
+    pub fn metrics_config(
+        &self,
+        chassis: &chassis_model::Chassis,
+    ) -> crate::metrics::MetricsConfig {
+        crate::metrics::MetricsConfig::new(
+            chassis,
+            self.liftoff_threshold_n,
+            self.liftoff_debounce_s,
+            self.roll_limit_deg,
+        )
+    }
 }
 
 impl Default for Rollover {

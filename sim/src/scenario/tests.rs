@@ -35,7 +35,8 @@ fn toml_files(dir: &Path, out: &mut Vec<PathBuf>) {
         if path.is_dir() {
             toml_files(&path, out);
         } else if path.extension().is_some_and(|e| e == "toml")
-            && !crate::check::is_sweep_file(&path)
+            // Sweep files (`*.sweep.toml`) stand beside the scenarios.
+            && !path.to_string_lossy().ends_with(".sweep.toml")
         {
             out.push(path);
         }
@@ -81,7 +82,7 @@ fn default_embedded_is_the_papers_9ms_case() {
 fn defaults_are_filled_and_printed() {
     let s = load_str(MINIMAL, &[]).expect("valid");
     assert_eq!(s.seed, 0);
-    assert_eq!(s.terrain, Terrain::Plane(PlaneTerrain::default()));
+    assert_eq!(s.terrain, TerrainConfig::Plane(PlaneTerrain::default()));
     assert_eq!(s.terrain.friction(), 0.8);
     assert_eq!(s.controller, ControllerConfig::None {});
     assert_eq!(s.timing, Timing::default());
@@ -431,7 +432,7 @@ fn generator_seed_defaults_to_the_scenario_seed() {
         "seed = 9\n{MINIMAL}[terrain]\ntype = \"heightfield\"\nsize_m = [10.0, 5.0]\ncells = [41, 21]\nsource = {{ generator = {{ rms_height_m = 0.1, correlation_length_m = 1.0 }} }}\n"
     );
     let s = load_str(&hf, &[]).expect("valid");
-    let Terrain::Heightfield(h) = &s.terrain else {
+    let TerrainConfig::Heightfield(h) = &s.terrain else {
         panic!("not a heightfield")
     };
     let HeightfieldSource::Generator(g) = &h.source else {

@@ -4,7 +4,7 @@
 use super::Scenario;
 use super::error::Problem;
 use super::manoeuvre::Manoeuvre;
-use super::sections::{HeightfieldSource, Terrain};
+use super::sections::{HeightfieldSource, TerrainConfig};
 
 /// Limits that come from the chassis rather than the scenario. [`Scenario::load`] checks against
 /// the defaults; the run checks again with the chassis file's values
@@ -136,10 +136,12 @@ pub(crate) fn validate(s: &Scenario, limits: &Limits) -> Result<(), Vec<Problem>
     if c.0.is_empty() { Ok(()) } else { Err(c.0) }
 }
 
-fn terrain(c: &mut Checks, t: &Terrain) {
+fn terrain(c: &mut Checks, t: &TerrainConfig) {
     c.range("terrain.slope_deg", t.slope_deg(), 0.0, MAX_SLOPE_DEG);
     c.range("terrain.friction", t.friction(), 0.0, 2.0);
-    let Terrain::Heightfield(h) = t else { return };
+    let TerrainConfig::Heightfield(h) = t else {
+        return;
+    };
     c.positive("terrain.size_m[0]", h.size_m[0]);
     c.positive("terrain.size_m[1]", h.size_m[1]);
     for (i, n) in h.cells.iter().enumerate() {
@@ -186,7 +188,7 @@ fn articulation(c: &mut Checks, key: &str, deg: f64, limits: &Limits) {
     }
 }
 
-fn manoeuvre(c: &mut Checks, m: &Manoeuvre, terrain: &Terrain, limits: &Limits) {
+fn manoeuvre(c: &mut Checks, m: &Manoeuvre, terrain: &TerrainConfig, limits: &Limits) {
     match m {
         Manoeuvre::DriveTurn(d) => {
             c.positive_at_most("manoeuvre.speed_m_s", d.speed_m_s, MAX_SPEED_M_S);
@@ -229,7 +231,7 @@ fn manoeuvre(c: &mut Checks, m: &Manoeuvre, terrain: &Terrain, limits: &Limits) 
             }
             articulation(c, "manoeuvre.articulation_deg", t.articulation_deg, limits);
             c.non_negative("manoeuvre.settle_s", t.settle_s);
-            if !matches!(terrain, Terrain::Plane(_)) {
+            if !matches!(terrain, TerrainConfig::Plane(_)) {
                 c.fail(
                     "terrain.type",
                     "a tilt_table needs a `plane` terrain".into(),

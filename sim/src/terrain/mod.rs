@@ -113,14 +113,14 @@ impl Terrain {
     /// `scenario_seed` (loading a scenario fills it in already). A height file must agree with
     /// the section's `size_m` and `cells`.
     pub fn from_section(
-        section: &scenario::Terrain,
+        section: &scenario::TerrainConfig,
         scenario_seed: u64,
     ) -> Result<Self, TerrainError> {
         let h = match section {
-            scenario::Terrain::Plane(p) => {
+            scenario::TerrainConfig::Plane(p) => {
                 return Self::plane(p.slope_deg, p.uphill_side, p.friction);
             }
-            scenario::Terrain::Heightfield(h) => h,
+            scenario::TerrainConfig::Heightfield(h) => h,
         };
         let samples = h.cells.map(|n| n as usize);
         let grid = match &h.source {

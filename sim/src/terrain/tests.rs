@@ -5,8 +5,8 @@ use rapier3d::math::Vector;
 use rapier3d::prelude::*;
 
 use super::*;
-use crate::stable::SplitMix64;
 use crate::scenario::{HeightfieldTerrain, PlaneTerrain, RoughnessGenerator};
+use crate::stable::SplitMix64;
 
 const SIDES: [Side; 2] = [Side::Left, Side::Right];
 
@@ -399,8 +399,8 @@ fn shipped_example_file_matches_the_generator() {
     assert_eq!(g, example_grid());
 }
 
-fn heightfield_section(source: HeightfieldSource) -> scenario::Terrain {
-    scenario::Terrain::Heightfield(HeightfieldTerrain {
+fn heightfield_section(source: HeightfieldSource) -> scenario::TerrainConfig {
+    scenario::TerrainConfig::Heightfield(HeightfieldTerrain {
         slope_deg: 25.0,
         friction: 0.7,
         uphill_side: Side::Right,
@@ -412,7 +412,7 @@ fn heightfield_section(source: HeightfieldSource) -> scenario::Terrain {
 
 #[test]
 fn from_section_builds_each_kind() {
-    let p = Terrain::from_section(&scenario::Terrain::Plane(PlaneTerrain::default()), 0)
+    let p = Terrain::from_section(&scenario::TerrainConfig::Plane(PlaneTerrain::default()), 0)
         .expect("plane");
     assert_eq!(p, Terrain::plane(30.0, Side::Left, 0.8).expect("plane"));
 
@@ -470,7 +470,7 @@ fn readme_example_scenario_loads_the_example_file() {
 #[test]
 fn from_section_rejects_a_file_that_disagrees_with_the_scenario() {
     let mut section = heightfield_section(HeightfieldSource::File(example_path()));
-    if let scenario::Terrain::Heightfield(h) = &mut section {
+    if let scenario::TerrainConfig::Heightfield(h) = &mut section {
         h.cells = [41, 26];
     }
     let m = Terrain::from_section(&section, 0)
@@ -480,7 +480,7 @@ fn from_section_rejects_a_file_that_disagrees_with_the_scenario() {
         m.contains("rough_example.txt") && m.contains("terrain.cells"),
         "{m}"
     );
-    if let scenario::Terrain::Heightfield(h) = &mut section {
+    if let scenario::TerrainConfig::Heightfield(h) = &mut section {
         h.cells = [41, 25];
         h.size_m = [10.0, 6.5];
     }

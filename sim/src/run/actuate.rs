@@ -1,0 +1,172 @@
+//! The actuator stage: the manoeuvre's targets of this step (after the controller's speed
+//! limit), then the wheels (driven, or braked and held where they stopped), the steering servo
+//! and each cylinder's held command through the hydraulic model into its servo. Saturation and
+//! actuator dynamics belong here, never to the controller.
+
+use super::world::World;
+use super::{Model, State};
+use crate::scenario::{Manoeuvre, Scenario};
+use crate::vehicle::{ContactModel, actuate, convert, sense};
+use chassis_model::{CylinderId, Tyre};
+use controllers::Command;
+use nalgebra::{UnitQuaternion, Vector3};
+
+/// A braked wheel turning slower than this on its carrier has stopped, rad/s (6 mm/s at the
+/// tread, 0.05 mrad in a step): from then on the brake holds its angle. Smaller would wait out
+/// the machine's rocking on its tyres after the stop, during which a wheel's spin rate swings
+/// by about 0.01 rad/s around zero.
+const BRAKE_STOPPED_RAD_S: f64 = 0.02;
+
+/// Steering gain of the driver that holds the contour, rad of articulation per rad of heading
+/// error, and its authority.
+const CONTOUR_GAIN: f64 = 0.3;
+const CONTOUR_MAX_RAD: f64 = 0.035;
+
+/// The manoeuvre's targets at one step.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub(super) struct Targets {
+    pub speed_m_s: f64,
+    pub articulation_rad: f64,
+    /// The table's tilt beyond the terrain's slope.
+    pub tilt_rad: f64,
+}
+
+/// This step's targets, then every actuator.
+pub(super) fn actuate(m: &Model<'_>, s: &mut State<'_>, t: f64) {
+    s.targets = targets(m.scenario, &s.world, t, &s.command);
+    let wheel_rad_s =
+        (!m.scenario.brakes_applied(t)).then(|| s.targets.speed_m_s / m.chassis.wheel_radius());
+    let Targets {
+        articulation_rad,
+        tilt_rad,
+        ..
+    } = s.targets;
+    apply(
+        m,
+        &mut s.world,
+        tilt_rad,
+        wheel_rad_s,
+        articulation_rad,
+        &s.command,
+    );
+}
+
+/// Gravity for the table's tilt, the wheels at `wheel_rad_s` (braked with `None`), the steering
+/// at `articulation_rad` and the cylinders under `command`.
+pub(super) fn apply(
+    m: &Model<'_>,
+    w: &mut World<'_>,
+    tilt_rad: f64,
+    wheel_rad_s: Option<f64>,
+    articulation_rad: f64,
+    command: &Command,
+) {
+    w.set_gravity_tilt(tilt_rad);
+    w.drive_wheels(&m.contact, wheel_rad_s);
+    actuate::set_articulation(&mut w.physics, &w.vehicle, &m.contact, articulation_rad);
+    w.actuate_cylinders(command, &m.contact, m.clock.dt);
+}
+
+/// The manoeuvre's targets at time t, after the controller's speed limit.
+fn targets(scenario: &Scenario, w: &World<'_>, t: f64, command: &Command) -> Targets {
+    let mut speed = scenario.target_speed_m_s(t);
+    if let Some(limit) = command.speed_limit_m_s {
+        speed = speed.min(limit.max(0.0));
+    }
+    let mut art = scenario.target_articulation_rad(t);
+    if let Manoeuvre::DriveTurn(m) = &scenario.manoeuvre
+        && t < m.turn_start_s
+    {
+        art += contour_hold_rad(w);
+    }
+    Targets {
+        speed_m_s: speed,
+        articulation_rad: art,
+        tilt_rad: scenario.ground_tilt_rad(t) - w.terrain.slope_rad(),
+    }
+}
+
+/// The driver of a drive_turn until the turn: steer back to the contour (world x) when the
+/// rear frame's heading in the slope plane wanders, as a driver on the slope would. Without it
+/// any asymmetry (the cylinders levelling the frames, for one) steers the machine up or down
+/// the slope before the manoeuvre starts.
+fn contour_hold_rad(w: &World<'_>) -> f64 {
+    let rear = w.pose(chassis_model::BodyId::RearFrame);
+    let forward = rear.rotation * Vector3::x();
+    let left_in_plane = w.terrain.ground_frame() * Vector3::y();
+    let heading = forward.dot(&left_in_plane).atan2(forward.x);
+    (-CONTOUR_GAIN * heading).clamp(-CONTOUR_MAX_RAD, CONTOUR_MAX_RAD)
+}
+
+/// Gravity for a table tilted `extra_rad` beyond the terrain's slope, towards its downhill side.
+fn tilted_gravity(uphill_sign: f64, extra_rad: f64) -> Vector3<f64> {
+    UnitQuaternion::from_axis_angle(&Vector3::x_axis(), -uphill_sign * extra_rad)
+        * Vector3::new(0.0, 0.0, -chassis_model::GRAVITY_M_S2)
+}
+
+impl World<'_> {
+    /// Tilt gravity by `extra_rad` beyond the terrain's slope (the tilt table).
+    pub fn set_gravity_tilt(&mut self, extra_rad: f64) {
+        let g = tilted_gravity(self.terrain.uphill_side().sign(), extra_rad);
+        self.physics.gravity = convert::vec(&g);
+    }
+
+    /// The wheels: driven at `wheel_rad_s`, or with `None` braked. A braked wheel that still
+    /// turns is stopped by the speed servo (zero speed, at most the torque limit); once it has
+    /// stopped it is held at the spin angle where it stopped.
+    pub fn drive_wheels(&mut self, model: &ContactModel, wheel_rad_s: Option<f64>) {
+        match wheel_rad_s {
+            Some(rad_s) => {
+                self.brake_hold_rad = [None; 6];
+                actuate::set_wheel_speed(&mut self.physics, &self.vehicle, model, rad_s);
+            }
+            None => {
+                for t in Tyre::ALL {
+                    let i = t.index();
+                    if self.brake_hold_rad[i].is_none()
+                        && sense::wheel_spin_rate_rad_s(&self.physics, &self.vehicle, t).abs()
+                            < BRAKE_STOPPED_RAD_S
+                    {
+                        self.brake_hold_rad[i] =
+                            Some(sense::wheel_spin_rad(&self.physics, &self.vehicle, t));
+                    }
+                    match self.brake_hold_rad[i] {
+                        Some(hold) => {
+                            actuate::hold_wheel(&mut self.physics, &self.vehicle, model, t, hold)
+                        }
+                        None => actuate::set_one_wheel_speed(
+                            &mut self.physics,
+                            &self.vehicle,
+                            model,
+                            t,
+                            0.0,
+                        ),
+                    }
+                }
+            }
+        }
+    }
+
+    /// The actuator stage: each held command through the hydraulic model into its servo.
+    pub fn actuate_cylinders(&mut self, command: &Command, model: &ContactModel, dt: f64) {
+        for id in CylinderId::ALL {
+            let i = id.index();
+            let mechanism = self.chassis.mechanism(id.kind);
+            let resolved = crate::hydraulics::resolve_swing(mechanism, command.cylinder(id));
+            let out = self.cylinders[i].step(&resolved, dt);
+            let (lo, hi) = mechanism.stroke_limits();
+            self.target_length_m[i] =
+                (self.target_length_m[i] + out.target_speed_m_s * dt).clamp(lo, hi);
+            let max_force = out.symmetric_max_force_n(self.last_force_n[i]);
+            actuate::set_cylinder(
+                &mut self.physics,
+                &self.vehicle,
+                model,
+                i,
+                self.target_length_m[i],
+                out.target_speed_m_s,
+                max_force,
+            );
+        }
+    }
+}

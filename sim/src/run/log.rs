@@ -1,0 +1,64 @@
+//! The log tick, every `output.log_period_s`: the machine sensed, the metrics stage (measures,
+//! lift-off and rollover detectors, the summary), the time series' row, the observer, and the
+//! manoeuvre's own detectors (which may end a tilt table once it has tipped).
+
+use super::{Flow, LogTick, Model, RunError, RunObserver, State, sense};
+use crate::record::{RecordError, TimeseriesWriter};
+use controllers::Controller;
+use std::path::Path;
+
+/// The time series' columns after the metrics: the targets, then the controller's signals.
+const TARGET_COLUMNS: [&str; 3] = [
+    "target_speed_m_s",
+    "target_articulation_deg",
+    "table_tilt_deg",
+];
+
+/// Create the time series with the targets' and `controller`'s columns.
+pub(super) fn create(
+    path: &Path,
+    controller: &(dyn Controller + Send),
+) -> Result<TimeseriesWriter, RecordError> {
+    let mut extra: Vec<String> = TARGET_COLUMNS.map(String::from).to_vec();
+    extra.extend(controller.signal_names().into_iter().map(|n| sanitize(&n)));
+    let names: Vec<&str> = extra.iter().map(String::as_str).collect();
+    TimeseriesWriter::create(path, &names)
+}
+
+/// Log the step that ended at t + dt, if it ends a log period.
+pub(super) fn tick(
+    m: &Model<'_>,
+    s: &mut State<'_>,
+    t: f64,
+    observer: &mut dyn RunObserver,
+) -> Result<Flow, RunError> {
+    if !s.done.is_multiple_of(m.clock.log_every) {
+        return Ok(Flow::Continue(()));
+    }
+    let time_s = t + m.clock.dt;
+    let sample = sense::take(&s.world, time_s);
+    let outcome = s.metrics.step(&m.metrics, &sample);
+    let targets = s.targets;
+    let mut extra = vec![
+        targets.speed_m_s,
+        targets.articulation_rad.to_degrees(),
+        targets.tilt_rad.to_degrees(),
+    ];
+    extra.extend(s.controller.signal_values());
+    s.log.write(&outcome.metrics, &extra)?;
+    observer
+        .on_log_tick(&LogTick::new(time_s, &sample, &outcome, &extra, &s.world))
+        .map_err(RunError::Observer)?;
+    let table_deg = m.scenario.ground_tilt_rad(time_s).to_degrees();
+    Ok(s.manoeuvre
+        .update(time_s, targets.tilt_rad, table_deg, &outcome.metrics))
+}
+
+/// Column names for controller signals: letters, digits and `_` only.
+fn sanitize(name: &str) -> String {
+    let s: String = name
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
+        .collect();
+    format!("ctrl_{s}")
+}

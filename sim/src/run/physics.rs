@@ -1,0 +1,100 @@
+//! The physics step: the engine's substeps, the check that every body is finite and in
+//! range (a divergence stops the run with a report), then what the stages after it read back:
+//! each cylinder's length, rate and force into the hydraulic model, and the groups' masses,
+//! CMs and filtered CM accelerations.
+
+use super::world::{World, groups};
+use super::{Flow, Model, State};
+use crate::hydraulics::Measurement;
+use crate::vehicle::sense;
+use chassis_model::CylinderId;
+use std::ops::ControlFlow;
+
+/// A body this far from the origin, or this fast, means the solution has exploded.
+const RUNAWAY_DISTANCE_M: f32 = 1.0e4;
+const RUNAWAY_SPEED_M_S: f32 = 1.0e3;
+
+/// Step `k` of the run (from t to t + dt); breaks when the world diverged.
+pub(super) fn step(m: &Model<'_>, s: &mut State<'_>, k: u64, t: f64) -> Flow {
+    let advanced = advance(&mut s.world, m.clock.dt);
+    s.done = k + 1;
+    match advanced {
+        Ok(()) => ControlFlow::Continue(()),
+        Err(problem) => {
+            s.failure = Some(format!(
+                "diverged at t = {:.4} s: {problem}",
+                t + m.clock.dt
+            ));
+            ControlFlow::Break(())
+        }
+    }
+}
+
+/// One engine step of `dt`, then the read-back; the first diverged body, if one did.
+pub(super) fn advance(w: &mut World<'_>, dt: f64) -> Result<(), String> {
+    w.physics.step();
+    if let Some(problem) = w.divergence() {
+        return Err(problem);
+    }
+    w.observe_cylinders();
+    w.after_step(dt);
+    Ok(())
+}
+
+impl World<'_> {
+    /// Feed the engine's cylinder lengths, rates and forces back into the hydraulic model.
+    pub fn observe_cylinders(&mut self) {
+        for id in CylinderId::ALL {
+            let i = id.index();
+            let (length_m, rate_m_s) =
+                sense::cylinder_length_rate(&self.physics, &self.vehicle, id);
+            let force_n = sense::cylinder_force_n(&self.physics, &self.vehicle, i);
+            self.last_force_n[i] = force_n;
+            self.cylinders[i].observe(Measurement {
+                length_m,
+                rate_m_s,
+                force_n,
+            });
+        }
+    }
+
+    /// Book-keeping after each physics step: the groups and their CM accelerations.
+    pub fn after_step(&mut self, dt: f64) {
+        let now = groups(&self.physics, &self.vehicle);
+        let alpha = if self.accel_filter_hz > 0.0 {
+            let tau = 1.0 / (2.0 * std::f64::consts::PI * self.accel_filter_hz);
+            dt / (tau + dt)
+        } else {
+            1.0
+        };
+        for ((accel, new), old) in self.cm_accel.iter_mut().zip(&now).zip(&self.groups) {
+            let raw = (new.velocity_m_s - old.velocity_m_s) / dt;
+            // Before the first step the engine has not computed the masses yet: no previous
+            // velocity, no acceleration.
+            if raw.iter().all(|x| x.is_finite()) {
+                *accel += alpha * (raw - *accel);
+            }
+        }
+        self.groups = now;
+    }
+
+    /// The first body whose state is not finite or has run away, if any, in model order.
+    pub fn divergence(&self) -> Option<String> {
+        self.vehicle.bodies.iter().find_map(|(id, h)| {
+            let b = &self.physics.bodies[*h];
+            let (p, v) = (b.translation(), b.linvel());
+            let bad = !p.is_finite()
+                || !v.is_finite()
+                || p.length() > RUNAWAY_DISTANCE_M
+                || v.length() > RUNAWAY_SPEED_M_S;
+            bad.then(|| {
+                format!(
+                    "body {} at position {:?}, velocity {:?} m/s",
+                    id.name(),
+                    p.to_array(),
+                    v.to_array()
+                )
+            })
+        })
+    }
+}

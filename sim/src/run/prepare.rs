@@ -1,0 +1,119 @@
+//! A run made ready: the scenario loaded (from a file or the embedded default, with `--set`
+//! overrides), its chassis loaded, the scenario checked against the chassis' own limits (the
+//! waist's steering range), the controller built. Every way of running a scenario (a single
+//! run, a check, a sweep's case, a benchmark, a convergence study, the paper comparison) goes
+//! through [`prepare`] or [`Prepared::new`], so every one of them is checked the same way.
+//!
+//! ```no_run
+//! let prepared = sim::run::prepare(None, &["manoeuvre.duration_s=2".to_owned()])?;
+//! let summary = prepared.run(std::path::Path::new("out"), &mut sim::run::NoObserver)?;
+//! println!("{}", summary.result_hash.unwrap_or_default());
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+use super::{NoObserver, RunError, RunObserver};
+use crate::metrics::Summary;
+use crate::scenario::{Limits, Problem, Scenario, ScenarioError};
+use chassis_model::{Chassis, ChassisError};
+use controllers::{Controller, ControllerError};
+use std::path::{Path, PathBuf};
+
+/// Why a scenario cannot be run: bad input (exit code 2 on the command line).
+#[derive(Debug, thiserror::Error)]
+pub enum PrepareError {
+    #[error(transparent)]
+    Scenario(#[from] ScenarioError),
+    /// The scenario's `chassis` file, or the embedded one (`file` is `None`).
+    #[error("{}", if file.is_some() { "loading the chassis description" } else { "the embedded chassis description" })]
+    Chassis {
+        file: Option<PathBuf>,
+        #[source]
+        source: ChassisError,
+    },
+    /// The scenario asks for more than the chassis can do.
+    #[error(
+        "the scenario does not fit the chassis {chassis}:\n{}",
+        chassis_model::error::bullet_list(problems)
+    )]
+    DoesNotFit {
+        chassis: String,
+        problems: Vec<Problem>,
+    },
+    #[error("building the controller")]
+    Controller {
+        #[source]
+        source: ControllerError,
+    },
+}
+
+/// A scenario ready to run: checked against its chassis, with its controller built.
+#[allow(missing_debug_implementations)] // a controller need not be Debug
+pub struct Prepared {
+    pub scenario: Scenario,
+    pub chassis: Chassis,
+    pub controller: Box<dyn Controller + Send>,
+}
+
+/// Load the scenario `file` (the embedded default when `None`) with `overrides` and prepare it.
+pub fn prepare(file: Option<&Path>, overrides: &[String]) -> Result<Prepared, PrepareError> {
+    let scenario = match file {
+        Some(path) => Scenario::load(path, overrides)?,
+        None => Scenario::load_default(overrides)?,
+    };
+    Prepared::new(scenario, file)
+}
+
+impl Prepared {
+    /// Prepare a loaded scenario; `file` is where it was read from (its folder is where the
+    /// controller's files are looked up), `None` for the embedded default.
+    pub fn new(scenario: Scenario, file: Option<&Path>) -> Result<Self, PrepareError> {
+        let chassis = load_chassis(scenario.chassis.as_deref())?;
+        let (lo, hi) = chassis.waist_axes()[0].range_deg();
+        scenario
+            .validate_with(&Limits {
+                articulation_limit_deg: hi.min(-lo),
+            })
+            .map_err(|problems| PrepareError::DoesNotFit {
+                chassis: chassis.source().to_owned(),
+                problems,
+            })?;
+        let base = file.and_then(Path::parent).unwrap_or(Path::new("."));
+        let controller = scenario
+            .controller
+            .build(base)
+            .map_err(|source| PrepareError::Controller { source })?;
+        Ok(Self {
+            scenario,
+            chassis,
+            controller,
+        })
+    }
+
+    /// Run it into `out_dir` (see [`super::run_observed`]).
+    pub fn run(self, out_dir: &Path, observer: &mut dyn RunObserver) -> Result<Summary, RunError> {
+        super::run_observed(
+            &self.scenario,
+            &self.chassis,
+            self.controller,
+            out_dir,
+            observer,
+        )
+    }
+
+    /// Run it headless into `out_dir`.
+    pub fn run_headless(self, out_dir: &Path) -> Result<Summary, RunError> {
+        self.run(out_dir, &mut NoObserver)
+    }
+}
+
+/// The chassis file a scenario names, or the shipped one.
+pub fn load_chassis(file: Option<&Path>) -> Result<Chassis, PrepareError> {
+    match file {
+        Some(p) => Chassis::load(p),
+        None => Chassis::default_asset(),
+    }
+    .map_err(|source| PrepareError::Chassis {
+        file: file.map(Path::to_path_buf),
+        source,
+    })
+}

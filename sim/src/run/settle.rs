@@ -1,0 +1,32 @@
+//! Settling before t = 0: the machine, placed just above the ground, lands and comes to rest
+//! with its brakes on, the articulation at its starting target and the cylinders holding.
+//! Nothing is logged and the controller is not asked.
+
+use super::{Model, State, actuate, physics};
+use controllers::Command;
+
+/// Step the world for `timing.settle_s`; a divergence ends the run before it starts.
+pub(super) fn settle(m: &Model<'_>, s: &mut State<'_>) {
+    let scenario = m.scenario;
+    let dt = m.clock.dt;
+    for k in 0..m.clock.settle_steps {
+        let tilt_rad = scenario.ground_tilt_rad(0.0) - s.world.terrain.slope_rad();
+        let articulation_rad = scenario.target_articulation_rad(0.0);
+        actuate::apply(
+            m,
+            &mut s.world,
+            tilt_rad,
+            None,
+            articulation_rad,
+            &Command::hold(),
+        );
+        if let Err(problem) = physics::advance(&mut s.world, dt) {
+            let into = (k + 1) as f64 * dt;
+            s.failure = Some(format!(
+                "diverged while settling, {into:.4} s into the {:.1} s before t = 0: {problem}",
+                scenario.timing.settle_s
+            ));
+            return;
+        }
+    }
+}

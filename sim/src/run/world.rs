@@ -1,0 +1,221 @@
+//! The world of one run: engine, vehicle, terrain and the cylinders' hydraulic state, built from
+//! the scenario and the chassis (the machine placed just above the ground). The stages that
+//! change it are in their own files: `actuate` (gravity, wheels, steering, cylinders) and
+//! `physics` (the engine's step and what is read back after it).
+
+use super::RunError;
+use crate::hydraulics::{Cylinder, CylinderSpec};
+use crate::scenario::Scenario;
+use crate::terrain::{Terrain, insert_ground};
+use crate::vehicle::{ContactModel, Vehicle, build_vehicle, convert, sense};
+use chassis_model::{BodyId, Chassis, CylinderId, Kinematics, Pose};
+use nalgebra::{Isometry3, Translation3, Vector3};
+use rapier3d::prelude::*;
+
+/// Clearance left under the lowest tyre when the machine is placed, m.
+const DROP_CLEARANCE_M: f64 = 0.002;
+
+/// Everything that changes during a run.
+#[allow(missing_debug_implementations)] // the engine's world has no Debug
+pub struct World<'a> {
+    pub chassis: &'a Chassis,
+    pub terrain: Terrain,
+    pub physics: PhysicsWorld,
+    pub vehicle: Vehicle,
+    pub cylinders: Vec<Cylinder>,
+    /// The cylinders' servo targets, integrated from the hydraulic model's speeds.
+    pub target_length_m: [f64; 6],
+    pub last_force_n: [f64; 6],
+    /// Mass, CM and CM velocity of the whole machine, the front group and the rear group after
+    /// the last step, and the mean CM accelerations over it: the change of momentum per step is
+    /// exactly the external force.
+    pub groups: [Group; 3],
+    /// Those accelerations through the scenario's low-pass filter (`rollover.accel_filter_hz`).
+    pub cm_accel: [Vector3<f64>; 3],
+    pub(super) accel_filter_hz: f64,
+    /// While the brakes are on, the spin angle each wheel is held at (where it stopped);
+    /// `None` while it is driven or still being stopped.
+    pub(super) brake_hold_rad: [Option<f64>; 6],
+}
+
+impl<'a> World<'a> {
+    pub fn new(
+        scenario: &Scenario,
+        chassis: &'a Chassis,
+        model: &ContactModel,
+    ) -> Result<Self, RunError> {
+        let terrain = Terrain::from_section(&scenario.terrain, scenario.seed)?;
+        let mut physics = PhysicsWorld::new();
+        physics.gravity = Vector::new(0.0, 0.0, -chassis_model::GRAVITY_M_S2 as f32);
+        let p = &mut physics.integration_parameters;
+        p.dt = scenario.timing.dt_s as f32;
+        p.num_solver_iterations = scenario.timing.solver_iterations as usize;
+        p.warmstart_joints = true;
+        p.num_internal_pgs_iterations = crate::vehicle::PGS_ITERATIONS;
+        p.friction_in_bias_pass = crate::vehicle::FRICTION_IN_BIAS_PASS;
+        insert_ground(&terrain, &mut physics.bodies, &mut physics.colliders);
+
+        let mut pose = Pose::nominal(chassis);
+        pose.articulation_rad = scenario.target_articulation_rad(0.0);
+        let world_from_rear = placement(chassis, &terrain, &pose);
+        let vehicle = build_vehicle(&mut physics, chassis, &pose, &world_from_rear, model);
+        let cylinders = CylinderId::ALL
+            .iter()
+            .map(|id| {
+                Cylinder::new(
+                    CylinderSpec::from_chassis(chassis, id.kind),
+                    vehicle.assembly_length_m[id.index()],
+                )
+                .map_err(|source| RunError::Cylinder {
+                    name: id.name(),
+                    source,
+                })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let groups = groups(&physics, &vehicle);
+        Ok(Self {
+            chassis,
+            target_length_m: vehicle.assembly_length_m,
+            last_force_n: [0.0; 6],
+            terrain,
+            physics,
+            vehicle,
+            cylinders,
+            groups,
+            cm_accel: [Vector3::zeros(); 3],
+            accel_filter_hz: scenario.rollover.accel_filter_hz,
+            // The machine is assembled with its brakes on, at spin angle zero.
+            brake_hold_rad: [Some(0.0); 6],
+        })
+    }
+
+    pub fn gravity(&self) -> Vector3<f64> {
+        convert::to_vec(self.physics.gravity)
+    }
+
+    /// A body's world pose, f64.
+    pub fn pose(&self, id: BodyId) -> Isometry3<f64> {
+        sense::body_pose(&self.physics, &self.vehicle, id)
+    }
+}
+
+/// A group of bodies summed: mass, CM and CM velocity, world.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Group {
+    pub mass_kg: f64,
+    pub cm_m: Vector3<f64>,
+    pub velocity_m_s: Vector3<f64>,
+}
+
+/// The whole machine, the front group and the rear group, in that order.
+pub(super) fn groups(physics: &PhysicsWorld, vehicle: &Vehicle) -> [Group; 3] {
+    let mut sums = [(0.0, Vector3::zeros(), Vector3::zeros()); 3];
+    for (id, h) in &vehicle.bodies {
+        let b = &physics.bodies[*h];
+        let m = f64::from(b.mass());
+        let c = convert::to_vec(b.center_of_mass());
+        let v = convert::to_vec(b.linvel());
+        let slot = if id.frame() == chassis_model::FrameId::Front {
+            1
+        } else {
+            2
+        };
+        for i in [0, slot] {
+            sums[i].0 += m;
+            sums[i].1 += m * c;
+            sums[i].2 += m * v;
+        }
+    }
+    sums.map(|(m, c, v)| Group {
+        mass_kg: m,
+        cm_m: c / m,
+        velocity_m_s: v / m,
+    })
+}
+
+/// Where to put the rear frame so the machine stands on the ground just above it: aligned
+/// with the slope, lifted along the normal until no tyre is below the surface.
+fn placement(chassis: &Chassis, terrain: &Terrain, pose: &Pose) -> Isometry3<f64> {
+    let config = Kinematics::new(chassis).configuration(pose);
+    let tilt = terrain.ground_frame();
+    let normal = terrain.normal();
+    let lowest = config
+        .wheel_centres
+        .iter()
+        .map(|c| c.z)
+        .fold(f64::INFINITY, f64::min);
+    let base = Isometry3::from_parts(
+        Translation3::from(normal * (chassis.wheel_radius() - lowest)),
+        tilt,
+    );
+    // Relief: raise the machine by the most any tyre's contact would sink into the ground.
+    let sink = config
+        .contacts(chassis.wheel_radius(), &Vector3::z())
+        .iter()
+        .map(|c| {
+            let p = base * c;
+            (terrain.height_at(p.x, p.y) - p.z).max(0.0)
+        })
+        .fold(0.0, f64::max);
+    Isometry3::from_parts(
+        Translation3::from(base.translation.vector + Vector3::z() * (sink + DROP_CLEARANCE_M)),
+        tilt,
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use controllers::Command;
+
+    /// Braked while rolling, each wheel is first stopped by the speed servo and then held
+    /// where it stopped: the machine comes to rest a little beyond where the brakes went on and
+    /// stays there, instead of being pulled back to an angle latched while it still rolled.
+    #[test]
+    fn brakes_applied_while_rolling_stop_the_wheels_then_hold_them() {
+        let scenario = Scenario::default_embedded();
+        let chassis = Chassis::default_asset().expect("chassis");
+        let model = ContactModel::for_chassis(&chassis);
+        let mut w = World::new(&scenario, &chassis, &model).expect("world");
+        let dt = scenario.timing.dt_s;
+        let steps = |s: f64| (s / dt).round() as usize;
+        let run = |w: &mut World<'_>, seconds: f64, wheel_rad_s: Option<f64>| {
+            for _ in 0..steps(seconds) {
+                w.drive_wheels(&model, wheel_rad_s);
+                w.actuate_cylinders(&Command::hold(), &model, dt);
+                w.physics.step();
+                w.observe_cylinders();
+                w.after_step(dt);
+            }
+            w.pose(BodyId::RearFrame).translation.x
+        };
+        run(&mut w, 0.5, None);
+        let braked_at = run(&mut w, 1.5, Some(1.0 / chassis.wheel_radius()));
+        assert!(w.brake_hold_rad.iter().all(Option::is_none));
+        let stopped = run(&mut w, 1.0, None);
+        assert!(w.brake_hold_rad.iter().all(Option::is_some));
+        let later = run(&mut w, 1.0, None);
+        assert!(
+            stopped > braked_at,
+            "{stopped} m after braking at {braked_at} m"
+        );
+        assert!(
+            (later - stopped).abs() < 1.0e-3,
+            "{stopped} m, then {later} m"
+        );
+    }
+
+    /// A non-finite body is reported with its name, so a diverging run can say where it broke.
+    #[test]
+    fn divergence_names_the_first_bad_body() {
+        let scenario = Scenario::default_embedded();
+        let chassis = Chassis::default_asset().expect("chassis");
+        let mut w =
+            World::new(&scenario, &chassis, &ContactModel::for_chassis(&chassis)).expect("world");
+        assert_eq!(w.divergence(), None);
+        let h = w.vehicle.body(BodyId::Leg(CylinderId::ALL[3]));
+        w.physics.bodies[h].set_linvel(Vector::new(f32::NAN, 0.0, 0.0), true);
+        let report = w.divergence().expect("diverged");
+        assert!(report.contains("leg_front_right"), "{report}");
+    }
+}

@@ -1,0 +1,417 @@
+//! The sweep's result files, made from the case records alone: `results.csv` (one row per
+//! case), `summary.md` and `map.png`, and the grid view of the records the map and the summary
+//! share.
+
+use super::map;
+use super::record::{CaseRecord, CaseStatus};
+use super::{Sweep, SweepRunError};
+use sim::metrics::FIGURES;
+use sim::record::write_atomically;
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// One row per finished case.
+pub const RESULTS_FILE: &str = "results.csv";
+/// The markdown summary.
+pub const SUMMARY_FILE: &str = "summary.md";
+/// The heat map.
+pub const MAP_FILE: &str = "map.png";
+
+/// `results.csv`: `case`, the Monte-Carlo sample and its seed (if any), one column per axis and
+/// drawn parameter, `status`, `rollover`, every summary figure, `result_hash`, `error`. Rows in
+/// case order; numbers printed shortest-exact, so the file is the same wherever it is written.
+pub fn results_csv(sweep: &Sweep, records: &BTreeMap<usize, CaseRecord>) -> String {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let mc = sweep.monte_carlo.is_some();
+    let mut header: Vec<String> = vec!["case".into()];
+    if mc {
+        header.extend(["sample".into(), "sample_seed".into()]);
+    }
+    header.extend(sweep.axes.iter().map(|a| a.name.clone()));
+    if let Some(m) = &sweep.monte_carlo {
+        header.extend(m.vary.keys().cloned());
+    }
+    header.extend(["status".into(), "rollover".into()]);
+    header.extend(FIGURES.iter().map(|f| (*f).to_owned()));
+    header.extend(["result_hash".into(), "error".into()]);
+    // Writing into a Vec cannot fail.
+    let _ = w.write_record(&header);
+    for r in records.values() {
+        let mut row: Vec<String> = vec![r.case.id.to_string()];
+        if mc {
+            row.push(r.case.sample.map(|s| s.to_string()).unwrap_or_default());
+            row.push(
+                r.case
+                    .sample_seed
+                    .map(|s| s.to_string())
+                    .unwrap_or_default(),
+            );
+        }
+        row.extend(r.case.params.iter().map(|(_, v)| v.clone()));
+        row.push(r.status.as_str().into());
+        row.push(r.rollover.map(|b| b.to_string()).unwrap_or_default());
+        row.extend(
+            FIGURES
+                .iter()
+                .map(|f| r.figure(f).map(|v| v.to_string()).unwrap_or_default()),
+        );
+        row.push(r.result_hash.clone().unwrap_or_default());
+        row.push(r.error.clone().unwrap_or_default());
+        let _ = w.write_record(&row);
+    }
+    String::from_utf8(w.into_inner().unwrap_or_default()).unwrap_or_default()
+}
+
+/// The records over two numeric axes, one facet per combination of the other axes.
+#[derive(Debug, Clone)]
+pub(crate) struct Grid {
+    pub x_name: String,
+    pub y_name: String,
+    pub xs: Vec<f64>,
+    pub ys: Vec<f64>,
+    pub x_labels: Vec<String>,
+    pub y_labels: Vec<String>,
+    pub figure: String,
+    pub critical: f64,
+    pub facets: Vec<Facet>,
+}
+
+#[derive(Debug, Clone)]
+pub(crate) struct Facet {
+    /// `controller=pid` (empty when there is one facet).
+    pub label: String,
+    /// `cells[iy][ix]`.
+    pub cells: Vec<Vec<Cell>>,
+}
+
+/// One grid point of one facet: its samples.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Cell {
+    /// The figure's mean over the samples that have it.
+    pub value: Option<f64>,
+    pub samples: usize,
+    pub finished: usize,
+    pub rolled: usize,
+    /// Failed or error.
+    pub broken: usize,
+}
+
+impl Grid {
+    /// The map's axes (the `[map]` table, or the first two numeric axes of more than one
+    /// value); `None` when there are no two such axes.
+    pub fn of(sweep: &Sweep, records: &BTreeMap<usize, CaseRecord>) -> Option<Self> {
+        let (ix, iy) = match &sweep.map {
+            Some(m) => (sweep.axis(&m.x)?.0, sweep.axis(&m.y)?.0),
+            None => {
+                let mut numeric = sweep
+                    .axes
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, a)| a.numbers.is_some() && a.values.len() > 1)
+                    .map(|(i, _)| i);
+                (numeric.next()?, numeric.next()?)
+            }
+        };
+        let (figure, critical) = sweep
+            .map
+            .as_ref()
+            .map_or(("min_index".to_owned(), 0.0), |m| {
+                (m.figure.clone(), m.critical)
+            });
+        let (ax, ay) = (&sweep.axes[ix], &sweep.axes[iy]);
+        let others: Vec<usize> = (0..sweep.axes.len())
+            .filter(|&i| i != ix && i != iy)
+            .collect();
+        let facet_count: usize = others.iter().map(|&i| sweep.axes[i].values.len()).product();
+        let samples = sweep.monte_carlo.as_ref().map_or(1, |m| m.samples as usize);
+        let blank = vec![vec![Cell::default(); ax.values.len()]; ay.values.len()];
+        let mut facets: Vec<Facet> = (0..facet_count)
+            .map(|f| {
+                let mut rest = f;
+                let mut parts = Vec::new();
+                for &i in others.iter().rev() {
+                    let a = &sweep.axes[i];
+                    parts.push(format!("{}={}", a.name, a.labels[rest % a.values.len()]));
+                    rest /= a.values.len();
+                }
+                parts.reverse();
+                Facet {
+                    label: parts.join(", "),
+                    cells: blank.clone(),
+                }
+            })
+            .collect();
+        for facet in &mut facets {
+            for row in &mut facet.cells {
+                for c in row {
+                    c.samples = samples;
+                }
+            }
+        }
+        let mut sums =
+            vec![vec![vec![(0.0, 0usize); ax.values.len()]; ay.values.len()]; facet_count];
+        for r in records.values() {
+            let p = &r.case.point;
+            let f = others
+                .iter()
+                .fold(0, |acc, &i| acc * sweep.axes[i].values.len() + p[i]);
+            let cell = &mut facets[f].cells[p[iy]][p[ix]];
+            cell.finished += 1;
+            if r.status != CaseStatus::Ok {
+                cell.broken += 1;
+                continue;
+            }
+            if r.rollover == Some(true) {
+                cell.rolled += 1;
+            }
+            if let Some(v) = r.figure(&figure) {
+                let s = &mut sums[f][p[iy]][p[ix]];
+                s.0 += v;
+                s.1 += 1;
+            }
+        }
+        for (facet, sums) in facets.iter_mut().zip(&sums) {
+            for (row, srow) in facet.cells.iter_mut().zip(sums) {
+                for (c, &(sum, n)) in row.iter_mut().zip(srow) {
+                    c.value = (n > 0).then(|| sum / n as f64);
+                }
+            }
+        }
+        Some(Self {
+            x_name: ax.name.clone(),
+            y_name: ay.name.clone(),
+            xs: ax.numbers.clone()?,
+            ys: ay.numbers.clone()?,
+            x_labels: ax.labels.clone(),
+            y_labels: ay.labels.clone(),
+            figure,
+            critical,
+            facets,
+        })
+    }
+}
+
+/// `summary.md`: what was swept, how many cases finished, the figure over the map's axes per
+/// facet with rollovers marked, the critical boundary along x for each y, and the failures.
+pub fn summary_markdown(
+    sweep: &Sweep,
+    records: &BTreeMap<usize, CaseRecord>,
+    case_count: usize,
+    map_file: Option<&str>,
+) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "# Sweep: {}\n", sweep.name);
+    if let Some(d) = &sweep.description {
+        let _ = writeln!(s, "{d}\n");
+    }
+    let _ = writeln!(s, "Base scenario: `{}`.", sweep.base_as_written);
+    for o in &sweep.set_as_written {
+        let _ = writeln!(s, "Every case: `--set {o}`.");
+    }
+    let _ = writeln!(s);
+    let _ = writeln!(s, "| axis | values |\n|---|---|");
+    for a in &sweep.axes {
+        let _ = writeln!(s, "| `{}` | {} |", a.key, a.labels.join(", "));
+    }
+    if let Some(m) = &sweep.monte_carlo {
+        let _ = writeln!(
+            s,
+            "\nMonte-Carlo: {} samples per grid point, seed {}, the same draws at every point:",
+            m.samples, m.seed
+        );
+        for (k, d) in &m.vary {
+            let _ = writeln!(
+                s,
+                "- `{k}`: {}",
+                serde_json::to_string(d).unwrap_or_default()
+            );
+        }
+    }
+    let count = |st: CaseStatus| records.values().filter(|r| r.status == st).count();
+    let rolled = records
+        .values()
+        .filter(|r| r.rollover == Some(true))
+        .count();
+    let _ = writeln!(
+        s,
+        "\n**{} of {case_count} cases finished**: {} ran to the end ({rolled} of them rolled over), \
+         {} diverged, {} could not be run.\n",
+        records.len(),
+        count(CaseStatus::Ok),
+        count(CaseStatus::Failed),
+        count(CaseStatus::Error),
+    );
+    if records.len() < case_count {
+        let missing: Vec<String> = (0..case_count)
+            .filter(|id| !records.contains_key(id))
+            .take(20)
+            .map(|id| id.to_string())
+            .collect();
+        let _ = writeln!(
+            s,
+            "Not finished (first {}): {}.\n",
+            missing.len(),
+            missing.join(", ")
+        );
+    }
+    if let Some(grid) = Grid::of(sweep, records) {
+        if let Some(f) = map_file {
+            let _ = writeln!(
+                s,
+                "![{} over {} and {}]({f})\n",
+                grid.figure, grid.x_name, grid.y_name
+            );
+        }
+        let mc = sweep.monte_carlo.is_some();
+        let _ = writeln!(
+            s,
+            "`{}` {}over `{}` (columns) and `{}` (rows). **R**: rolled over{}; \
+             `!`: diverged or could not run; `.`: not run yet.\n",
+            grid.figure,
+            if mc { "(mean over the samples) " } else { "" },
+            grid.x_name,
+            grid.y_name,
+            if mc { " (share of samples)" } else { "" },
+        );
+        for facet in &grid.facets {
+            if !facet.label.is_empty() {
+                let _ = writeln!(s, "### {}\n", facet.label);
+            }
+            let _ = write!(s, "| {} \\ {} |", grid.y_name, grid.x_name);
+            for x in &grid.x_labels {
+                let _ = write!(s, " {x} |");
+            }
+            let _ = write!(s, "\n|---|");
+            for _ in &grid.x_labels {
+                let _ = write!(s, "---:|");
+            }
+            let _ = writeln!(s);
+            for (iy, row) in facet.cells.iter().enumerate() {
+                let _ = write!(s, "| {} |", grid.y_labels[iy]);
+                for c in row {
+                    let _ = write!(s, " {} |", cell_text(c, mc));
+                }
+                let _ = writeln!(s);
+            }
+            let _ = writeln!(s);
+            let _ = writeln!(
+                s,
+                "Critical `{}` for each `{}`: where `{}` first falls to {} or below (linear \
+                 between grid points), and the first `{}` that rolled over:\n",
+                grid.x_name, grid.y_name, grid.figure, grid.critical, grid.x_name
+            );
+            for (iy, row) in facet.cells.iter().enumerate() {
+                let crossing = crossing(&grid.xs, row, grid.critical)
+                    .map_or_else(|| "not reached".to_owned(), |x| format!("{x:.3}"));
+                let first_roll = row
+                    .iter()
+                    .position(|c| c.rolled > 0)
+                    .map_or_else(|| "none".to_owned(), |i| grid.x_labels[i].clone());
+                let _ = writeln!(
+                    s,
+                    "- {} = {}: {crossing}; first rollover at {first_roll}",
+                    grid.y_name, grid.y_labels[iy]
+                );
+            }
+            let _ = writeln!(s);
+        }
+    }
+    let broken: Vec<&CaseRecord> = records
+        .values()
+        .filter(|r| r.status != CaseStatus::Ok)
+        .collect();
+    if !broken.is_empty() {
+        let _ = writeln!(s, "## Cases that did not run to the end\n");
+        for r in broken {
+            let params: Vec<String> = r
+                .case
+                .params
+                .iter()
+                .map(|(k, v)| format!("{k}={v}"))
+                .collect();
+            let _ = writeln!(
+                s,
+                "- case {} ({}): {}: {}",
+                r.case.id,
+                params.join(", "),
+                r.status.as_str(),
+                r.error.as_deref().unwrap_or("").replace('\n', "; ")
+            );
+        }
+    }
+    s
+}
+
+fn cell_text(c: &Cell, mc: bool) -> String {
+    if c.finished == 0 {
+        return ".".into();
+    }
+    let mut t = c
+        .value
+        .map_or_else(|| "–".to_owned(), |v| format!("{v:.3}"));
+    if c.rolled > 0 {
+        if mc {
+            let _ = write!(t, " R{:.0}%", 100.0 * c.rolled as f64 / c.finished as f64);
+        } else {
+            t.push_str(" R");
+        }
+    }
+    if c.broken > 0 {
+        t.push_str(" !");
+    }
+    t
+}
+
+/// The first x at which the row's value falls to `level` or below, interpolated linearly
+/// between the grid points around it; the first x itself if the row starts there.
+pub(crate) fn crossing(xs: &[f64], row: &[Cell], level: f64) -> Option<f64> {
+    let mut prev: Option<(f64, f64)> = None;
+    for (x, c) in xs.iter().zip(row) {
+        let Some(v) = c.value else {
+            prev = None;
+            continue;
+        };
+        if v <= level {
+            return Some(match prev {
+                Some((px, pv)) => px + (pv - level) / (pv - v) * (x - px),
+                None => *x,
+            });
+        }
+        prev = Some((*x, v));
+    }
+    None
+}
+
+/// Write `results.csv`, `summary.md` and `map.png` from the records.
+pub fn write_outputs(
+    dir: &Path,
+    sweep: &Sweep,
+    records: &BTreeMap<usize, CaseRecord>,
+    font: Option<&Path>,
+) -> Result<(Vec<PathBuf>, Option<String>), SweepRunError> {
+    let write = |name: &str, bytes: &[u8]| {
+        let path = dir.join(name);
+        write_atomically(&path, bytes)
+            .map(|()| path.clone())
+            .map_err(|source| SweepRunError::Write { path, source })
+    };
+    let mut files = vec![write(RESULTS_FILE, results_csv(sweep, records).as_bytes())?];
+    let map_path = dir.join(MAP_FILE);
+    let (drawn, note) = match map::draw(sweep, records, font, &map_path) {
+        Ok(true) => (true, None),
+        Ok(false) => (false, Some("no two numeric axes to map".to_owned())),
+        Err(why) => (false, Some(why.with_causes())),
+    };
+    let md = summary_markdown(
+        sweep,
+        records,
+        sweep.case_count(),
+        drawn.then_some(MAP_FILE),
+    );
+    files.push(write(SUMMARY_FILE, md.as_bytes())?);
+    if drawn {
+        files.push(map_path);
+    }
+    Ok((files, note))
+}
