@@ -1,17 +1,13 @@
-//! `chassis-sim kinematics`: the product-of-exponentials model at one pose.
+//! `chassis-sim kinematics`: the product-of-exponentials model at one pose and the machine
+//! standing there (`chassis_model::standing`), printed as JSON.
 
 use anyhow::{Context, bail};
-use chassis_model::stability::{
-    edge_stability, energy_stability_margin, min_polygon_stability, support_polygon,
-};
-use chassis_model::{Chassis, CylinderId, GRAVITY_M_S2, Kinematics, LegKind, Pose, Side, Tyre};
-use nalgebra::{Point3, Vector3};
+use chassis_model::standing::{self, Standing};
+use chassis_model::{Chassis, CylinderId, LegKind, Pose, Side, Tyre};
+use nalgebra::Point3;
 use serde_json::json;
 use std::path::PathBuf;
 use std::process::ExitCode;
-
-/// A tyre within this of the lowest contact counts as touching the ground.
-const CONTACT_TOLERANCE_M: f64 = 1e-3;
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -123,50 +119,25 @@ fn pt(p: &Point3<f64>) -> [f64; 3] {
 pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
     let chassis = super::load_chassis(args.chassis.as_deref())?;
     let pose = pose_from_args(&chassis, &args.pose)?;
-    let report = report(&chassis, &pose, args.downhill.into());
-    println!("{}", serde_json::to_string_pretty(&report)?);
+    let json = pose_json(&chassis, &pose, args.downhill.into());
+    println!("{}", serde_json::to_string_pretty(&json)?);
     Ok(ExitCode::SUCCESS)
 }
 
-/// The JSON report: everything in the rear frame's coordinates, ground normal along its z.
-pub fn report(chassis: &Chassis, pose: &Pose, downhill: Side) -> serde_json::Value {
-    let k = Kinematics::new(chassis);
-    let config = k.configuration(pose);
-    let up = Vector3::z();
-    let contacts = config.contacts(chassis.wheel_radius(), &up);
-    let ground_z = contacts.iter().map(|p| p.z).fold(f64::INFINITY, f64::min);
-    let touching: Vec<usize> = (0..6)
-        .filter(|&i| contacts[i].z - ground_z < CONTACT_TOLERANCE_M)
-        .collect();
-    let on_ground: Vec<Point3<f64>> = touching.iter().map(|&i| contacts[i]).collect();
-    let hull: Vec<usize> = support_polygon(&on_ground, &up)
-        .into_iter()
-        .map(|j| touching[j])
-        .collect();
-    let weight = Vector3::new(0.0, 0.0, -GRAVITY_M_S2 * config.whole.mass_kg);
-    let cm = config.whole.cm();
-    let centroid = Point3::from(
-        hull.iter()
-            .map(|&i| contacts[i].coords)
-            .sum::<Vector3<f64>>()
-            / hull.len().max(1) as f64,
-    );
-    let [a, b] = chassis.tilt_axis(downhill);
-    let paper = edge_stability(
-        &contacts[a.index()],
-        &contacts[b.index()],
-        &centroid,
-        &cm,
-        &weight,
-    );
-    let esm = energy_stability_margin(
-        &contacts[a.index()],
-        &contacts[b.index()],
-        &centroid,
-        &cm,
-        &weight,
-    );
-    let min = min_polygon_stability(&contacts, &hull, &cm, &weight);
+/// The analysis as JSON: everything in the rear frame's coordinates, ground normal along its z.
+pub fn pose_json(chassis: &Chassis, pose: &Pose, downhill: Side) -> serde_json::Value {
+    let standing = standing::analyse(chassis, pose, downhill);
+    let Standing {
+        configuration: config,
+        contacts,
+        ground_z_m: ground_z,
+        touching,
+        support_polygon: hull,
+        tilt_axis: [a, b],
+        paper_axis: paper,
+        energy_margin_m: esm,
+        polygon_min: min,
+    } = standing;
     let tyre_no = |i: usize| Tyre::ALL[i].number;
     let mass = |m: &chassis_model::MassPoint| json!({ "mass_kg": round(m.mass_kg), "cm_m": pt(&m.cm()), "height_above_ground_m": round(m.cm_m[2] - ground_z) });
     json!({
