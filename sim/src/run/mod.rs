@@ -14,8 +14,8 @@
 //! end:           finish         summary.json, the result hash, the observer's end
 //! ```
 //!
-//! [`Model`] is what the stages read and never change (the scenario, the chassis, the engine's
-//! contact model, the metrics' configuration, the clocks); [`State`] is everything that
+//! `Model` is what the stages read and never change (the scenario, the chassis, the engine's
+//! contact model, the metrics' configuration, the clocks); `State` is everything that
 //! changes, the engine's [`World`] first. Stages read the model and change the state, in that
 //! order of arguments. [`prepare`] makes a scenario ready to run: loaded, checked against its
 //! chassis, with its controller.

@@ -2,33 +2,26 @@
 //! engineer opens in the viewer must be the run the CSV describes.
 
 use chassis_model::{BodyId, Chassis};
+use sim::run::Prepared;
 use sim::scenario::Scenario;
 use sim_tools::visual::readback::Recording;
-use sim_tools::visual::{Recorder, Targets, paths, recording_id};
+use sim_tools::visual::{Targets, paths, recording_id, run_recorded};
 use std::path::{Path, PathBuf};
 
 fn paper(name: &str) -> PathBuf {
     chassis_tests::repo("scenarios/paper").join(name)
 }
 
-/// Run with a recording into a fresh folder; the summary, the folder.
+/// Run with a recording into a fresh folder, as `run --rrd` does; the summary, the folder.
 fn recorded_run(scenario: &Scenario, out: &str) -> (sim::metrics::Summary, PathBuf) {
-    let chassis = Chassis::default_asset().expect("shipped chassis");
-    let controller = scenario
-        .controller
-        .build(Path::new("."))
-        .expect("controller");
+    let prepared = Prepared::new(scenario.clone(), None).expect("a scenario that fits");
     let dir = std::env::temp_dir().join(out);
     let _ = std::fs::remove_dir_all(&dir);
     let targets = Targets {
         rrd: Some(dir.join("run.rrd")),
         ..Targets::default()
     };
-    let mut recorder =
-        Recorder::open(&targets, &recording_id(scenario, &chassis)).expect("recording opens");
-    let summary = sim::run::run_observed(scenario, &chassis, controller, &dir, &mut recorder)
-        .expect("the run starts");
-    recorder.close().expect("the recording closes");
+    let summary = run_recorded(prepared, &dir, &targets).expect("the recorded run");
     (summary, dir)
 }
 

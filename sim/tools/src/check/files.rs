@@ -13,42 +13,42 @@ pub const JSON_FILE: &str = crate::batch::CHECK_REPORT_FILE;
 pub const JUNIT_FILE: &str = "check.xml";
 
 /// Write both reports into `dir` (created if needed); returns their paths.
-pub fn write_reports(report: &CheckOutcome, dir: &Path) -> Result<(PathBuf, PathBuf), CheckError> {
+pub fn write_reports(outcome: &CheckOutcome, dir: &Path) -> Result<(PathBuf, PathBuf), CheckError> {
     let write_err = |path: &Path| {
         let path = path.to_path_buf();
         move |source| CheckError::Write { path, source }
     };
     fs::create_dir_all(dir).map_err(write_err(dir))?;
     let json_path = dir.join(JSON_FILE);
-    let mut json = serde_json::to_vec_pretty(report)
+    let mut json = serde_json::to_vec_pretty(outcome)
         .map_err(|e| std::io::Error::other(e.to_string()))
         .map_err(write_err(&json_path))?;
     json.push(b'\n');
     write_atomically(&json_path, &json).map_err(write_err(&json_path))?;
     let xml_path = dir.join(JUNIT_FILE);
-    write_atomically(&xml_path, junit_xml(report).as_bytes()).map_err(write_err(&xml_path))?;
+    write_atomically(&xml_path, junit_xml(outcome).as_bytes()).map_err(write_err(&xml_path))?;
     Ok((json_path, xml_path))
 }
 
 /// The report as JUnit XML: a `testsuite` of one `testcase` per scenario; a failed expectation
 /// is a `failure`, a scenario that could not be checked an `error`.
-pub fn junit_xml(report: &CheckOutcome) -> String {
+pub fn junit_xml(outcome: &CheckOutcome) -> String {
     let mut x = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     x.push_str(&format!(
         "<testsuites name=\"chassis-sim check\" tests=\"{}\" failures=\"{}\" errors=\"{}\" time=\"{:.3}\">\n",
-        report.scenarios.len(),
-        report.failed,
-        report.errors,
-        report.wall_s
+        outcome.scenarios.len(),
+        outcome.failed,
+        outcome.errors,
+        outcome.wall_s
     ));
     x.push_str(&format!(
         "  <testsuite name=\"scenarios\" tests=\"{}\" failures=\"{}\" errors=\"{}\" skipped=\"0\" time=\"{:.3}\">\n",
-        report.scenarios.len(),
-        report.failed,
-        report.errors,
-        report.wall_s
+        outcome.scenarios.len(),
+        outcome.failed,
+        outcome.errors,
+        outcome.wall_s
     ));
-    for s in &report.scenarios {
+    for s in &outcome.scenarios {
         x.push_str(&format!(
             "    <testcase classname=\"{}\" name=\"{}\" time=\"{:.3}\"",
             escape(&s.file),

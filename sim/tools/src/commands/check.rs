@@ -32,12 +32,12 @@ pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
         opts.jobs = j;
     }
     opts.update_golden = args.update_golden;
-    let report = check::run_all(&scenarios, &opts)?;
-    for line in report.lines() {
+    let outcome = check::run_all(&scenarios, &opts)?;
+    for line in outcome.lines() {
         println!("{line}");
     }
-    let (json, xml) = check::write_reports(&report, &args.report)?;
-    for s in &report.scenarios {
+    let (json, xml) = check::write_reports(&outcome, &args.report)?;
+    for s in &outcome.scenarios {
         if let Some(g) = &s.golden_updated {
             println!("golden trace rewritten: {g}");
         }
@@ -45,15 +45,15 @@ pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
     println!(
         "{} passed, {} failed, {} could not be checked, {} without expectations; {:.1} s; \
          reports: {}, {}",
-        report.passed,
-        report.failed,
-        report.errors,
-        report.without_expectations.len(),
-        report.wall_s,
+        outcome.passed,
+        outcome.failed,
+        outcome.errors,
+        outcome.without_expectations.len(),
+        outcome.wall_s,
         json.display(),
         xml.display()
     );
     Ok(ExitCode::from(
-        u8::try_from(report.exit_code()).unwrap_or(2),
+        u8::try_from(outcome.exit_code()).unwrap_or(2),
     ))
 }

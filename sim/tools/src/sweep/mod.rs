@@ -20,8 +20,8 @@
 //! ```no_run
 //! use sim_tools::sweep::{self, Options, Sweep};
 //! let sweep = Sweep::load("scenarios/sweeps/paper_speed_articulation.sweep.toml").expect("valid");
-//! let report = sweep::run(&sweep, &Options::new("out/paper-sweep")).expect("ran");
-//! println!("{} cases run, {} already done", report.ran, report.skipped);
+//! let outcome = sweep::run(&sweep, &Options::new("out/paper-sweep")).expect("ran");
+//! println!("{} cases run, {} already done", outcome.ran, outcome.skipped);
 //! ```
 
 mod map;
@@ -33,7 +33,6 @@ mod runner;
 mod spec;
 mod store;
 
-pub use crate::batch::SWEEP_FILE_SUFFIX as FILE_SUFFIX;
 pub use merge::{MergeOutcome, merge};
 pub use progress::{Progress, describe};
 pub use record::{CaseRecord, CaseStatus};
