@@ -9,7 +9,7 @@
 #
 # OUT (default: a new temporary folder) receives both binaries' outputs. It takes as long as a
 # check of the library, a run of each scenario without expectations, the paper sweep (189 cases)
-# and the paper report, twice: about half an hour on two cores.
+# and the paper report, twice: about a quarter of an hour on two busy cores.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
