@@ -79,35 +79,15 @@ fn code_only(text: &str) -> String {
             }
             '"' => {
                 out.push_str("\"\"");
-                let mut escaped = false;
-                for c in chars.by_ref() {
-                    if c == '\n' {
-                        out.push('\n');
-                    }
-                    if escaped {
-                        escaped = false;
-                    } else if c == '\\' {
-                        escaped = true;
-                    } else if c == '"' {
-                        break;
-                    }
-                }
+                let lines = skip_quoted(&mut chars, '"');
+                out.extend(std::iter::repeat_n('\n', lines));
             }
             // A char literal ('x', '\n'), not a lifetime ('a).
             '\'' => {
                 let rest: String = chars.clone().take(2).collect();
                 let literal = rest.starts_with('\\') || rest.chars().nth(1) == Some('\'');
                 if literal {
-                    let mut escaped = false;
-                    for c in chars.by_ref() {
-                        if escaped {
-                            escaped = false;
-                        } else if c == '\\' {
-                            escaped = true;
-                        } else if c == '\'' {
-                            break;
-                        }
-                    }
+                    skip_quoted(&mut chars, '\'');
                     out.push_str("' '");
                 } else {
                     out.push(c);
@@ -117,6 +97,22 @@ fn code_only(text: &str) -> String {
         }
     }
     out
+}
+
+/// Skip a literal's body up to its closing `quote` (escapes honoured); the lines it spanned.
+fn skip_quoted(chars: &mut impl Iterator<Item = char>, quote: char) -> usize {
+    let (mut escaped, mut lines) = (false, 0);
+    for c in chars.by_ref() {
+        lines += usize::from(c == '\n');
+        if escaped {
+            escaped = false;
+        } else if c == '\\' {
+            escaped = true;
+        } else if c == quote {
+            break;
+        }
+    }
+    lines
 }
 
 /// After an `r`: the number of `#` before a `"` that opens a raw string, if one does.
