@@ -288,6 +288,10 @@ mod tests {
             min_dead_length_m: 0.2,
             barrel_mass_kg: 6.0,
             rod_mass_kg: 3.0,
+            bulk_modulus_pa: 1.0e9,
+            hose_volume_l: 0.1,
+            dead_volume_l: 0.02,
+            damping_n_s_m: 2.0e4,
             hinge_armature_kg_m2: 0.0,
         });
         assert!((r.piston_area_m2 - 5.0265e-3).abs() < 1e-7);

@@ -24,6 +24,7 @@ pub struct ChassisDescription {
     pub front_leg: FrontLeg,
     pub bogie: Bogie,
     pub hydraulics: Hydraulics,
+    pub drive: Drive,
     pub nominal_pose: NominalPose,
     pub tyres: Tyres,
 }
@@ -58,8 +59,8 @@ pub struct Wheel {
     pub radial_stiffness_n_m: f64,
     pub radial_damping_n_s_m: f64,
     pub radial_travel_m: f64,
-    /// The largest drive or brake torque of each wheel's motor, N·m.
-    pub max_torque_n_m: f64,
+    /// The holding torque of each wheel's parking brake, N·m.
+    pub brake_torque_n_m: f64,
 }
 
 /// A rigid body with mass properties.
@@ -183,9 +184,40 @@ pub struct Hydraulics {
     pub min_dead_length_m: f64,
     pub barrel_mass_kg: f64,
     pub rod_mass_kg: f64,
+    /// Effective bulk modulus of the oil with its hoses, Pa.
+    pub bulk_modulus_pa: f64,
+    /// Oil in each chamber's hose and valve port, L.
+    pub hose_volume_l: f64,
+    /// Oil left in each chamber at its stroke end, L.
+    pub dead_volume_l: f64,
+    /// Viscous damping of the seals and valve, N·s/m.
+    pub damping_n_s_m: f64,
     /// Rotational inertia added about every leg hinge, kg·m² (an armature: the reflected
-    /// inertia of the drive, and the solver's conditioning of the light leg bodies).
+    /// inertia of the drive).
     pub hinge_armature_kg_m2: f64,
+}
+
+/// The hydrostatic wheel drive: one pump feeding the six wheel motors in parallel.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Drive {
+    /// Each wheel motor's displacement, cm³ per revolution.
+    pub motor_displacement_cc_rev: f64,
+    /// Relief setting of the drive circuit, Pa: with the displacement, the torque limit.
+    pub relief_pressure_pa: f64,
+    /// Oil between pump and motors (lines and motor ports), L.
+    pub line_volume_l: f64,
+    /// Effective bulk modulus of that oil, Pa.
+    pub bulk_modulus_pa: f64,
+    /// The six motors' leakage together, L/min per MPa of pressure difference.
+    pub leakage_l_min_mpa: f64,
+    /// The pump's largest flow, L/min.
+    pub max_pump_flow_l_min: f64,
+    /// Gain of the speed controller on the pump's flow, per unit speed error.
+    pub speed_gain: f64,
+    /// Slip allowance of each motor's anti-spin valve (0.3: throttled 30 % above the machine's
+    /// speed).
+    pub anti_spin_slip: f64,
 }
 
 /// The assembly pose: the swing angles at which the machine is built and parked.

@@ -79,6 +79,16 @@ impl BodyId {
         v
     }
 
+    /// The bodies of the physics model, in model order: frames, legs and wheels. A cylinder
+    /// is a force element between its pins; its barrel and rod are drawn, and their masses
+    /// carried by the bodies they are pinned to.
+    pub fn rigid() -> Vec<BodyId> {
+        let mut v = vec![BodyId::RearFrame, BodyId::FrontFrame];
+        v.extend(CylinderId::ALL.map(BodyId::Leg));
+        v.extend(Tyre::ALL.map(BodyId::Wheel));
+        v
+    }
+
     pub fn frame(self) -> FrameId {
         match self {
             BodyId::RearFrame => FrameId::Rear,

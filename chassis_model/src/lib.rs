@@ -24,6 +24,7 @@ pub mod model;
 pub mod screw;
 pub mod stability;
 pub mod standing;
+pub mod statics;
 pub mod steering;
 
 /// Standard gravity, m/s², the value every analysis and run of the chassis uses.

@@ -1,5 +1,6 @@
 //! The hydraulic cylinder model of the actuator stage: one [`Cylinder`] per leg cylinder, stepped
-//! every physics step.
+//! every physics step. A cylinder has no bodies of its own: it is a force element between its
+//! base B and its rod end C, whose force comes from the oil in its chambers.
 //!
 //! The chain, in the order a step applies it:
 //!
@@ -12,19 +13,27 @@
 //!    step (`x += (u − x)(1 − e^(−dt/τ))`), so the result does not depend on dt.
 //! 4. **Stroke end stops**: within `end_band_m` of either end the speed toward that end is tapered
 //!    linearly to zero at the end (an end-of-stroke cushion); past the end it is zero.
-//! 5. **Force limits**: the cylinder can push at most `p · A_piston` and pull at most
-//!    `p · A_annulus`. They are handed to the physics as bounds on a stiff velocity-servo joint
-//!    motor whose target is the speed from step 4. [`CylinderCommand::Hold`] is a zero speed at
-//!    full force: a closed valve holds its load.
+//! 5. **Oil**: the flow the valve passes, `u·A`, fills one chamber and drains the other. The oil
+//!    is compressible, so the cylinder is a spring between the piston and the oil: its force is
+//!    `F = k · (λ − L) − c · L̇`, where L is the pin-to-pin length, λ the length at which the
+//!    chambers' oil would be at its current mass uncompressed by the load (it moves at the valve's
+//!    speed, `dλ/dt = u`), and `k = β·(A_p²/V_p + A_a²/V_a)` the stiffness of the two oil columns
+//!    (β the effective bulk modulus of oil and hoses, V each chamber's volume with its hose).
+//!    `c` is the seals' and valve's viscous damping. A closed valve (`u = 0`) keeps λ: the oil
+//!    holds the load, sagging only by its compression.
+//! 6. **Relief limits**: the chambers' pressure cannot exceed the supply's relief setting, so the
+//!    force lies in `[−p·A_annulus, p·A_piston]` (pull, push). The engine applies the spring as an
+//!    implicit joint motor bounded by the limit of the direction it is loaded in; when the force
+//!    reaches a limit the relief valve vents the excess, so λ follows the rod
+//!    ([`Cylinder::observe`]) and no pressure is stored beyond the limit.
 //!
-//! The physics then reports the rod's length, rate and force ([`Cylinder::observe`]); the length
-//! feeds the next step's servo and the force sets the force-saturation flag.
+//! The physics then reports the rod's length and rate ([`Cylinder::observe`]); the length
+//! feeds the next step's servo, and the force is evaluated from the same law the engine applied.
 //!
 //! Sign conventions: positive speed extends the rod; positive force pushes (tends to extend).
 //!
-//! Not modelled: the pressure-flow characteristic (the force available while moving fast is the
-//! stall force here), oil compressibility (the physics motor's stiffness stands in for it),
-//! leakage, and relief-valve dynamics.
+//! Not modelled: the pressure-flow characteristic of the valve (the speed is the flow limit's
+//! at any load up to the relief limit), leakage, and relief-valve dynamics.
 //!
 //! ```
 //! use sim::hydraulics::{Cylinder, CylinderCommand, CylinderSpec, Measurement};
@@ -32,11 +41,11 @@
 //! let spec = CylinderSpec::paper(0.55, 0.65);
 //! let mut cyl = Cylinder::new(spec, 0.60).expect("valid spec");
 //! let out = cyl.step(&CylinderCommand::Rate { m_s: 0.05 }, 0.0025);
-//! assert!(out.target_speed_m_s > 0.0 && out.target_speed_m_s < 0.05); // the valve lags
-//! // ... the physics moves the rod, then reports back:
-//! cyl.observe(Measurement { length_m: 0.6001, rate_m_s: 0.004, force_n: 1.2e4 });
-//! let bound = out.symmetric_max_force_n(cyl.state().force_n);
-//! assert_eq!(bound, out.max_push_n);
+//! assert!(out.valve_speed_m_s > 0.0 && out.valve_speed_m_s < 0.05); // the valve lags
+//! assert!(out.rest_length_m > 0.60);
+//! // ... the physics moves the rod against the oil spring, then reports back:
+//! cyl.observe(Measurement { length_m: 0.60, rate_m_s: 0.0 });
+//! assert!(cyl.state().force_n > 0.0); // the oil is compressed: it pushes
 //! ```
 
 use serde::{Deserialize, Serialize};
@@ -68,6 +77,14 @@ pub struct CylinderSpec {
     pub servo_gain_per_s: f64,
     /// Width of the cushion band at each stroke end, m.
     pub end_band_m: f64,
+    /// Effective bulk modulus of the oil with its hoses, Pa.
+    pub bulk_modulus_pa: f64,
+    /// Oil volume of each chamber's hose and valve port, m³.
+    pub hose_volume_m3: f64,
+    /// Oil left in each chamber at its stroke end (the cushion's and port's), m³.
+    pub dead_volume_m3: f64,
+    /// Viscous damping of the seals and the valve, N·s/m.
+    pub damping_n_s_m: f64,
 }
 
 /// Problems found by [`CylinderSpec::validate`], one line each.
@@ -79,8 +96,10 @@ pub struct CylinderSpecError {
 
 impl CylinderSpec {
     /// The paper's cylinder (bore 80 mm, rod 55 mm) on a 14 MPa, 30 L/min supply, with a 30 ms
-    /// valve, a 5 /s servo (overdamped with that valve, see [`CylinderSpec::validate`]) and 5 mm
-    /// cushions. The stroke depends on the leg's mounting, so it is a parameter.
+    /// valve, a 5 /s servo (overdamped with that valve, see [`CylinderSpec::validate`]), 5 mm
+    /// cushions, and the oil of the shipped chassis (1 GPa, 0.1 L of hose and 0.02 L of dead
+    /// volume per chamber, 20 kN·s/m). The stroke depends on the leg's mounting, so it is a
+    /// parameter.
     pub fn paper(min_length_m: f64, max_length_m: f64) -> Self {
         Self {
             bore_m: 0.080,
@@ -92,11 +111,16 @@ impl CylinderSpec {
             max_length_m,
             servo_gain_per_s: 5.0,
             end_band_m: 0.005,
+            bulk_modulus_pa: 1.0e9,
+            hose_volume_m3: 0.1e-3,
+            dead_volume_m3: 0.02e-3,
+            damping_n_s_m: 2.0e4,
         }
     }
 
-    /// The cylinder of one leg of a chassis: bore, rod, supply and flow from its description,
-    /// the stroke from the leg's mounting triangle, valve and servo as in [`CylinderSpec::paper`].
+    /// The cylinder of one leg of a chassis: bore, rod, supply, flow and oil from its
+    /// description, the stroke from the leg's mounting triangle, valve and servo as in
+    /// [`CylinderSpec::paper`].
     pub fn from_chassis(chassis: &chassis_model::Chassis, kind: chassis_model::LegKind) -> Self {
         let h = &chassis.description().hydraulics;
         let (min_length_m, max_length_m) = chassis.mechanism(kind).stroke_limits();
@@ -107,6 +131,10 @@ impl CylinderSpec {
             pump_flow_m3_s: h.pump_flow_l_min / 1000.0 / 60.0,
             min_length_m,
             max_length_m,
+            bulk_modulus_pa: h.bulk_modulus_pa,
+            hose_volume_m3: h.hose_volume_l / 1000.0,
+            dead_volume_m3: h.dead_volume_l / 1000.0,
+            damping_n_s_m: h.damping_n_s_m,
             ..Self::paper(min_length_m, max_length_m)
         }
     }
@@ -139,6 +167,18 @@ impl CylinderSpec {
         self.pump_flow_m3_s / self.annulus_area_m2()
     }
 
+    /// The oil columns' stiffness at a length, N/m: `β·(A_p²/V_p + A_a²/V_a)`, each chamber's
+    /// volume its swept part plus its dead and hose volumes. Stiffest at the stroke ends, where
+    /// one chamber holds only its dead and hose oil.
+    pub fn oil_stiffness_n_m(&self, length_m: f64) -> f64 {
+        let stroke = self.max_length_m - self.min_length_m;
+        let extended = (length_m - self.min_length_m).clamp(0.0, stroke);
+        let (ap, aa) = (self.piston_area_m2(), self.annulus_area_m2());
+        let piston_side = ap * extended + self.dead_volume_m3 + self.hose_volume_m3;
+        let rod_side = aa * (stroke - extended) + self.dead_volume_m3 + self.hose_volume_m3;
+        self.bulk_modulus_pa * (ap * ap / piston_side + aa * aa / rod_side)
+    }
+
     /// Every problem with the spec. Besides signs and ordering, the servo gain K and valve lag τ
     /// must satisfy K·τ ≤ 1/4: the loop `τ·s² + s + K` is then overdamped, so a length target is
     /// approached without overshoot.
@@ -156,9 +196,21 @@ impl CylinderSpec {
         positive("min_length_m", self.min_length_m);
         positive("max_length_m", self.max_length_m);
         positive("servo_gain_per_s", self.servo_gain_per_s);
-        let tau = self.valve_time_constant_s;
-        if !(tau.is_finite() && tau >= 0.0) {
-            problems.push(format!("valve_time_constant_s must be >= 0, got {tau}"));
+        positive("bulk_modulus_pa", self.bulk_modulus_pa);
+        let mut non_negative = |name: &str, v: f64| {
+            if !(v.is_finite() && v >= 0.0) {
+                problems.push(format!("{name} must be >= 0, got {v}"));
+            }
+        };
+        non_negative("valve_time_constant_s", self.valve_time_constant_s);
+        non_negative("hose_volume_m3", self.hose_volume_m3);
+        non_negative("damping_n_s_m", self.damping_n_s_m);
+        if !(self.dead_volume_m3.is_finite() && self.dead_volume_m3 + self.hose_volume_m3 > 0.0) {
+            problems.push(format!(
+                "dead_volume_m3 + hose_volume_m3 must be positive (a chamber never holds no \
+                 oil), got {} + {}",
+                self.dead_volume_m3, self.hose_volume_m3
+            ));
         }
         if self.rod_m >= self.bore_m {
             problems.push(format!(
@@ -180,6 +232,7 @@ impl CylinderSpec {
                 self.end_band_m
             ));
         }
+        let tau = self.valve_time_constant_s;
         if self.servo_gain_per_s * tau > 0.25 {
             problems.push(format!(
                 "servo_gain_per_s · valve_time_constant_s = {} exceeds 0.25: the length servo \
@@ -201,14 +254,15 @@ pub struct Measurement {
     pub length_m: f64,
     /// Positive when extending.
     pub rate_m_s: f64,
-    /// Positive when pushing.
+    /// The force the engine's spring and the stroke ends passed through the rod, N, positive
+    /// pushing.
     pub force_n: f64,
 }
 
 /// Which limit bit during the last step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Saturation {
-    /// The measured force reached the push or pull limit.
+    /// The force reached the push or pull (relief) limit.
     pub force: bool,
     /// The desired speed exceeded the pump flow limit and was clamped.
     pub speed: bool,
@@ -221,20 +275,23 @@ pub struct Saturation {
 pub struct CylinderState {
     /// The speed the valve spool currently passes (after the lag), m/s.
     pub valve_speed_m_s: f64,
+    /// λ: the length at which the oil would carry no load, m.
+    pub rest_length_m: f64,
     /// Last measured length, m.
     pub length_m: f64,
     /// Last measured rate, m/s.
     pub rate_m_s: f64,
-    /// Last measured force, N (positive push).
+    /// The force after the last step, N (positive push).
     pub force_n: f64,
     pub saturation: Saturation,
 }
 
 impl CylinderState {
-    /// At rest at `length_m`, valve closed.
+    /// At rest at `length_m`, valve closed, the oil carrying no load.
     pub fn at_rest(length_m: f64) -> Self {
         Self {
             valve_speed_m_s: 0.0,
+            rest_length_m: length_m,
             length_m,
             rate_m_s: 0.0,
             force_n: 0.0,
@@ -243,63 +300,39 @@ impl CylinderState {
     }
 }
 
-/// What one step hands to the physics engine for this cylinder's joint motor.
+/// What one step hands to the physics engine for this cylinder: a spring between B and C, with
+/// the bound of the direction it is loaded in.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ActuatorOutput {
-    /// Velocity-servo target for the prismatic joint, m/s (positive extends).
-    pub target_speed_m_s: f64,
-    /// Largest force the motor may push with, N (≥ 0).
+    /// λ at the end of the step, m: the spring's rest length.
+    pub rest_length_m: f64,
+    /// The oil's stiffness at the measured length, N/m.
+    pub stiffness_n_m: f64,
+    /// N·s/m.
+    pub damping_n_s_m: f64,
+    /// Largest force the cylinder may push with, N (≥ 0).
     pub max_push_n: f64,
-    /// Largest force the motor may pull with, N (≥ 0, a magnitude).
+    /// Largest force it may pull with, N (≥ 0, a magnitude).
     pub max_pull_n: f64,
+    /// The speed the valve passes this step, m/s.
+    pub valve_speed_m_s: f64,
     /// The desired speed before the flow limit, lag and end stops, m/s (for logging).
     pub desired_speed_m_s: f64,
     /// Speed and stroke flags of this step (force is set by [`Cylinder::observe`]).
     pub saturation: Saturation,
 }
 
-/// Forces below this fraction of the pull limit count as "no load" for
-/// [`symmetric_force_bound_n`].
-pub const FORCE_SIGN_DEADBAND_FRACTION: f64 = 0.01;
-
-/// The one bound to give an engine whose motor force limit is symmetric (rapier's
-/// `motor_max_force`), from the asymmetric push/pull limits.
-///
-/// The limit that applies is that of the direction the cylinder is loaded in, which is the sign
-/// of the force it exerts, not of its motion (lowering a load is retracting while pushing). So:
-/// the sign of the last measured force picks push (> 0) or pull (< 0). Near zero force (within
-/// [`FORCE_SIGN_DEADBAND_FRACTION`] of the pull limit) the sign is unknown: the direction of the
-/// target speed picks it, and with no motion either the smaller (pull) bound is used, which is
-/// conservative. A load that reverses sign is over-bounded for at most one step.
-pub fn symmetric_force_bound_n(
-    max_push_n: f64,
-    max_pull_n: f64,
-    last_force_n: f64,
-    target_speed_m_s: f64,
-) -> f64 {
-    let deadband = FORCE_SIGN_DEADBAND_FRACTION * max_pull_n;
-    if last_force_n > deadband {
-        max_push_n
-    } else if last_force_n < -deadband {
-        max_pull_n
-    } else if target_speed_m_s > 0.0 {
-        max_push_n
-    } else if target_speed_m_s < 0.0 {
-        max_pull_n
-    } else {
-        max_push_n.min(max_pull_n)
-    }
-}
-
 impl ActuatorOutput {
-    /// [`symmetric_force_bound_n`] for this output.
-    pub fn symmetric_max_force_n(&self, last_force_n: f64) -> f64 {
-        symmetric_force_bound_n(
-            self.max_push_n,
-            self.max_pull_n,
-            last_force_n,
-            self.target_speed_m_s,
-        )
+    /// The one force bound to give an engine whose motor bound is symmetric (rapier's
+    /// `motor_max_force`): that of the direction the oil spring is loaded in at `length_m`
+    /// (push when compressed, pull when stretched). A load that reverses during the step is
+    /// bounded by the other direction's limit for that step.
+    pub fn force_bound_n(&self, length_m: f64) -> f64 {
+        if self.rest_length_m >= length_m {
+            self.max_push_n
+        } else {
+            self.max_pull_n
+        }
     }
 }
 
@@ -333,7 +366,7 @@ impl Cylinder {
         self.state = CylinderState::at_rest(length_m);
     }
 
-    /// One physics step of `dt_s`: the motor target and force bounds for the engine.
+    /// One physics step of `dt_s`: the valve's speed moves λ; the spring for the engine.
     pub fn step(&mut self, command: &CylinderCommand, dt_s: f64) -> ActuatorOutput {
         let spec = &self.spec;
         let state = &mut self.state;
@@ -345,33 +378,46 @@ impl Cylinder {
             dt_s,
             spec.valve_time_constant_s,
         );
-        let target = end_stop_limited(spec, state.length_m, state.valve_speed_m_s);
+        let speed = end_stop_limited(spec, state.length_m, state.valve_speed_m_s);
+        state.rest_length_m += speed * dt_s;
         let at_end = state.length_m <= spec.min_length_m || state.length_m >= spec.max_length_m;
         let saturation = Saturation {
             force: state.saturation.force,
             speed: clamped != desired,
-            stroke: target != state.valve_speed_m_s || at_end,
+            stroke: speed != state.valve_speed_m_s || at_end,
         };
         state.saturation = saturation;
         ActuatorOutput {
-            target_speed_m_s: target,
+            rest_length_m: state.rest_length_m,
+            stiffness_n_m: spec.oil_stiffness_n_m(state.length_m),
+            damping_n_s_m: spec.damping_n_s_m,
             max_push_n: spec.max_push_n(),
             max_pull_n: spec.max_pull_n(),
+            valve_speed_m_s: speed,
             desired_speed_m_s: desired,
             saturation,
         }
     }
 
-    /// Take the physics' report after a step; sets the force-saturation flag.
+    /// Take the physics' report after a step, and let the relief valve vent the oil the limits
+    /// do not allow it to hold: λ then follows the rod at the limit's compression.
     pub fn observe(&mut self, m: Measurement) {
-        // The engine clamps the force at the bound, so "at the limit" needs a small tolerance.
-        const AT_LIMIT: f64 = 0.999;
+        let spec = &self.spec;
         let s = &mut self.state;
         s.length_m = m.length_m;
         s.rate_m_s = m.rate_m_s;
+        let k = spec.oil_stiffness_n_m(m.length_m);
+        let (push, pull) = (spec.max_push_n(), spec.max_pull_n());
+        let spring = k * (s.rest_length_m - m.length_m);
+        if spring > push {
+            s.rest_length_m = m.length_m + push / k;
+        } else if spring < -pull {
+            s.rest_length_m = m.length_m - pull / k;
+        }
         s.force_n = m.force_n;
-        s.saturation.force = m.force_n >= AT_LIMIT * self.spec.max_push_n()
-            || -m.force_n >= AT_LIMIT * self.spec.max_pull_n();
+        // The bound is met to the engine's rounding, so "at the limit" needs a small tolerance.
+        const AT_LIMIT: f64 = 0.999;
+        s.saturation.force = s.force_n >= AT_LIMIT * push || -s.force_n >= AT_LIMIT * pull;
     }
 }
 
@@ -477,7 +523,7 @@ mod tests {
         assert_eq!(resolve_swing(m, rate), rate);
     }
 
-    /// An ideal plant: the rod moves exactly at the target speed, force given.
+    /// An ideal plant without load: the rod follows the oil, moving at the valve's speed.
     fn run(
         cyl: &mut Cylinder,
         cmd: CylinderCommand,
@@ -487,11 +533,11 @@ mod tests {
         let n = (seconds / DT).round() as usize;
         for i in 0..n {
             let out = cyl.step(&cmd, DT);
-            let length = cyl.state().length_m + out.target_speed_m_s * DT;
+            let length = out.rest_length_m;
             cyl.observe(Measurement {
                 length_m: length,
-                rate_m_s: out.target_speed_m_s,
-                force_n: 1.0e4,
+                rate_m_s: out.valve_speed_m_s,
+                force_n: 0.0,
             });
             each((i + 1) as f64 * DT, &out, length);
         }
@@ -548,7 +594,7 @@ mod tests {
                 for probe in [0.01, 0.03, 0.06, 0.15] {
                     if (t - probe).abs() < DT / 2.0 {
                         let expected = v * (1.0 - (-t / tau).exp());
-                        assert!((out.target_speed_m_s - expected).abs() < 1e-9, "t={t}");
+                        assert!((out.valve_speed_m_s - expected).abs() < 1e-9, "t={t}");
                         checked += 1;
                     }
                 }
@@ -571,7 +617,7 @@ mod tests {
         );
         let out = last.expect("ran");
         assert!(out.saturation.speed);
-        assert!((out.target_speed_m_s - s.max_extend_speed_m_s()).abs() < 1e-4);
+        assert!((out.valve_speed_m_s - s.max_extend_speed_m_s()).abs() < 1e-4);
 
         cyl.reset(0.60);
         run(
@@ -582,7 +628,7 @@ mod tests {
         );
         let out = last.expect("ran");
         assert!(out.saturation.speed);
-        assert!((out.target_speed_m_s + s.max_retract_speed_m_s()).abs() < 1e-4);
+        assert!((out.valve_speed_m_s + s.max_retract_speed_m_s()).abs() < 1e-4);
         assert!(s.max_retract_speed_m_s() > 1.8 * s.max_extend_speed_m_s());
     }
 
@@ -643,52 +689,15 @@ mod tests {
         let s = spec();
         let mut cyl = Cylinder::new(s, s.max_length_m + 0.01).expect("valid");
         let out = cyl.step(&CylinderCommand::Rate { m_s: 0.05 }, DT);
-        assert_eq!(out.target_speed_m_s, 0.0);
+        assert_eq!(out.valve_speed_m_s, 0.0);
         assert!(out.saturation.stroke);
         // Moving away from the stop is allowed.
         let out = cyl.step(&CylinderCommand::Rate { m_s: -0.05 }, DT);
-        assert!(out.target_speed_m_s <= 0.0);
+        assert!(out.valve_speed_m_s <= 0.0);
     }
 
-    #[test]
-    fn hold_is_zero_speed_at_full_force() {
-        let s = spec();
-        let mut cyl = Cylinder::new(s, 0.6).expect("valid");
-        let out = cyl.step(&CylinderCommand::Hold, DT);
-        assert_eq!(out.target_speed_m_s, 0.0);
-        assert_eq!(out.max_push_n, s.max_push_n());
-        assert_eq!(out.max_pull_n, s.max_pull_n());
-        assert_eq!(out.saturation, Saturation::default());
-    }
 
-    #[test]
-    fn symmetric_bound_follows_the_force_sign() {
-        let (push, pull) = (70.0e3, 37.0e3);
-        assert_eq!(symmetric_force_bound_n(push, pull, 5.0e3, -0.1), push); // lowering a load
-        assert_eq!(symmetric_force_bound_n(push, pull, -5.0e3, 0.1), pull);
-        assert_eq!(symmetric_force_bound_n(push, pull, 1.0, 0.1), push);
-        assert_eq!(symmetric_force_bound_n(push, pull, -1.0, -0.1), pull);
-        assert_eq!(symmetric_force_bound_n(push, pull, 0.0, 0.0), pull);
-    }
 
-    #[test]
-    fn force_flag_set_at_either_limit() {
-        let s = spec();
-        let mut cyl = Cylinder::new(s, 0.6).expect("valid");
-        let m = |f| Measurement {
-            length_m: 0.6,
-            rate_m_s: 0.0,
-            force_n: f,
-        };
-        cyl.observe(m(0.5 * s.max_push_n()));
-        assert!(!cyl.state().saturation.force);
-        cyl.observe(m(s.max_push_n()));
-        assert!(cyl.state().saturation.force);
-        cyl.observe(m(-0.9 * s.max_push_n())); // beyond the pull limit
-        assert!(cyl.state().saturation.force);
-        cyl.observe(m(-0.5 * s.max_pull_n()));
-        assert!(!cyl.state().saturation.force);
-    }
 
     #[test]
     fn invalid_specs_list_every_problem() {
@@ -696,8 +705,11 @@ mod tests {
         s.rod_m = 0.09;
         s.min_length_m = 0.8;
         s.servo_gain_per_s = 50.0;
+        s.dead_volume_m3 = 0.0;
+        s.hose_volume_m3 = 0.0;
         let err = s.validate().expect_err("invalid");
-        assert_eq!(err.problems.len(), 4, "{err}"); // rod, order, band vs stroke, overshoot
+        // rod, order, band vs stroke, overshoot, a chamber without oil
+        assert_eq!(err.problems.len(), 5, "{err}");
         assert!(Cylinder::new(s, 0.6).is_err());
         let mut s = spec();
         s.bore_m = f64::NAN;
@@ -708,6 +720,79 @@ mod tests {
     fn non_finite_command_closes_the_valve() {
         let mut cyl = Cylinder::new(spec(), 0.6).expect("valid");
         let out = cyl.step(&CylinderCommand::Rate { m_s: f64::NAN }, DT);
-        assert_eq!(out.target_speed_m_s, 0.0);
+        assert_eq!(out.valve_speed_m_s, 0.0);
+    }
+
+    #[test]
+    fn the_oil_stiffness_is_the_two_columns_in_parallel_stiffest_at_the_ends() {
+        let s = spec();
+        let (ap, aa) = (s.piston_area_m2(), s.annulus_area_m2());
+        let mid = 0.5 * (s.min_length_m + s.max_length_m);
+        let half = 0.5 * (s.max_length_m - s.min_length_m);
+        let (vp, va) = (
+            ap * half + s.dead_volume_m3 + s.hose_volume_m3,
+            aa * half + s.dead_volume_m3 + s.hose_volume_m3,
+        );
+        let expected = s.bulk_modulus_pa * (ap * ap / vp + aa * aa / va);
+        assert!((s.oil_stiffness_n_m(mid) - expected).abs() < 1e-6 * expected);
+        // Of order 1e7 N/m, as an 80 mm bore with its hoses should be (β·A²/V).
+        assert!((3.0e7..2.0e8).contains(&expected), "{expected}");
+        assert!(s.oil_stiffness_n_m(s.max_length_m) > s.oil_stiffness_n_m(mid));
+        assert!(s.oil_stiffness_n_m(s.min_length_m) > s.oil_stiffness_n_m(mid));
+    }
+
+    #[test]
+    fn a_closed_valve_keeps_its_oil() {
+        let s = spec();
+        let mut cyl = Cylinder::new(s, 0.60).expect("valid");
+        let out = cyl.step(&CylinderCommand::Hold, DT);
+        assert_eq!(out.valve_speed_m_s, 0.0);
+        assert_eq!(out.rest_length_m, 0.60);
+        assert_eq!(out.saturation, Saturation::default());
+        // Loaded by 20 kN the rod sinks by F/k, under a millimetre, and λ stays: nothing leaks.
+        let sag = 2.0e4 / s.oil_stiffness_n_m(0.60);
+        assert!(sag < 1.0e-3, "{sag} m");
+        for _ in 0..400 {
+            cyl.observe(Measurement {
+                length_m: 0.60 - sag,
+                rate_m_s: 0.0,
+                force_n: 2.0e4,
+            });
+            cyl.step(&CylinderCommand::Hold, DT);
+        }
+        assert_eq!(cyl.state().rest_length_m, 0.60);
+        assert!(!cyl.state().saturation.force);
+    }
+
+    #[test]
+    fn the_relief_valves_vent_what_the_limits_do_not_hold() {
+        let s = spec();
+        let mut cyl = Cylinder::new(s, 0.60).expect("valid");
+        let k = s.oil_stiffness_n_m(0.59);
+        // Pushed in by 1 cm: k·0.01 is far above the push limit; the engine's spring was bound
+        // at the limit.
+        cyl.observe(Measurement {
+            length_m: 0.59,
+            rate_m_s: 0.0,
+            force_n: s.max_push_n(),
+        });
+        assert!(cyl.state().saturation.force);
+        // The relief vented the oil: λ sits where the limit's compression is.
+        let rest = cyl.state().rest_length_m;
+        assert!((k * (rest - 0.59) - s.max_push_n()).abs() < 1e-6 * s.max_push_n());
+        // Pulled out by 2 cm from there: bound by the (smaller) pull limit.
+        let out = cyl.step(&CylinderCommand::Hold, DT);
+        assert_eq!(out.force_bound_n(rest + 0.02), s.max_pull_n());
+        assert_eq!(out.force_bound_n(rest - 0.02), s.max_push_n());
+        assert!(s.max_push_n() > 1.8 * s.max_pull_n());
+        cyl.observe(Measurement {
+            length_m: rest + 0.02,
+            rate_m_s: 0.0,
+            force_n: -s.max_pull_n(),
+        });
+        let k2 = s.oil_stiffness_n_m(rest + 0.02);
+        let vented = cyl.state().rest_length_m;
+        assert!((k2 * (rest + 0.02 - vented) - s.max_pull_n()).abs() < 1e-6 * s.max_pull_n());
+        assert!(cyl.state().saturation.force);
     }
 }

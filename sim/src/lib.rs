@@ -31,6 +31,7 @@
 //! assert_eq!(speed_at_start, 0.0);
 //! ```
 
+pub mod drive;
 pub mod hydraulics;
 pub mod metrics;
 pub mod record;

@@ -159,7 +159,7 @@ pub fn problems(d: &ChassisDescription) -> Vec<Problem> {
     c.positive("wheel.radial_stiffness_n_m", w.radial_stiffness_n_m);
     c.non_negative("wheel.radial_damping_n_s_m", w.radial_damping_n_s_m);
     c.positive("wheel.radial_travel_m", w.radial_travel_m);
-    c.positive("wheel.max_torque_n_m", w.max_torque_n_m);
+    c.positive("wheel.brake_torque_n_m", w.brake_torque_n_m);
 
     for (key, m) in inertials(d) {
         c.inertial(key, m);
@@ -226,6 +226,20 @@ pub fn problems(d: &ChassisDescription) -> Vec<Problem> {
     c.positive("hydraulics.barrel_mass_kg", h.barrel_mass_kg);
     c.positive("hydraulics.rod_mass_kg", h.rod_mass_kg);
     c.non_negative("hydraulics.hinge_armature_kg_m2", h.hinge_armature_kg_m2);
+    c.positive("hydraulics.bulk_modulus_pa", h.bulk_modulus_pa);
+    c.non_negative("hydraulics.hose_volume_l", h.hose_volume_l);
+    c.positive("hydraulics.dead_volume_l", h.dead_volume_l);
+    c.non_negative("hydraulics.damping_n_s_m", h.damping_n_s_m);
+
+    let dr = &d.drive;
+    c.positive("drive.motor_displacement_cc_rev", dr.motor_displacement_cc_rev);
+    c.positive("drive.relief_pressure_pa", dr.relief_pressure_pa);
+    c.positive("drive.line_volume_l", dr.line_volume_l);
+    c.positive("drive.bulk_modulus_pa", dr.bulk_modulus_pa);
+    c.non_negative("drive.leakage_l_min_mpa", dr.leakage_l_min_mpa);
+    c.positive("drive.max_pump_flow_l_min", dr.max_pump_flow_l_min);
+    c.non_negative("drive.speed_gain", dr.speed_gain);
+    c.non_negative("drive.anti_spin_slip", dr.anti_spin_slip);
 
     let p = &d.nominal_pose;
     for (key, v, lo, hi) in [

@@ -1,20 +1,22 @@
 //! The actuator stage: the manoeuvre's targets of this step (after the controller's speed
-//! limit), then the wheels (driven, or braked and held where they stopped), the steering servo
-//! and each cylinder's held command through the hydraulic model into its servo. Saturation and
-//! actuator dynamics belong here, never to the controller.
+//! limit), then the wheels (the hydrostatic drive's torques, or the pump at zero flow and the
+//! parking brakes holding each wheel where it stopped), the steering servo and each cylinder's
+//! held command through the hydraulic model into the oil spring on its leg's hinge. Saturation
+//! and actuator dynamics belong here, never to the controller.
 
 use super::world::World;
 use super::{Model, State};
 use crate::scenario::{Manoeuvre, Scenario};
 use crate::vehicle::{ContactModel, actuate, convert, sense};
+use crate::vehicle::actuate::HingeSpring;
 use chassis_model::{CylinderId, Tyre};
 use controllers::Command;
 use nalgebra::{UnitQuaternion, Vector3};
 
 /// A braked wheel turning slower than this on its carrier has stopped, rad/s (6 mm/s at the
-/// tread, 0.05 mrad in a step): from then on the brake holds its angle. Smaller would wait out
-/// the machine's rocking on its tyres after the stop, during which a wheel's spin rate swings
-/// by about 0.01 rad/s around zero.
+/// tread): from then on its parking brake holds its angle. Smaller would wait out the machine's
+/// rocking on its tyres after the stop, during which a wheel's spin rate swings by about
+/// 0.01 rad/s around zero.
 const BRAKE_STOPPED_RAD_S: f64 = 0.02;
 
 /// Steering gain of the driver that holds the contour, rad of articulation per rad of heading
@@ -34,8 +36,7 @@ pub(super) struct Targets {
 /// This step's targets, then every actuator.
 pub(super) fn actuate(m: &Model<'_>, s: &mut State<'_>, t: f64) {
     s.targets = targets(m.scenario, &s.world, t, &s.command);
-    let wheel_rad_s =
-        (!m.scenario.brakes_applied(t)).then(|| s.targets.speed_m_s / m.chassis.wheel_radius());
+    let speed_m_s = (!m.scenario.brakes_applied(t)).then_some(s.targets.speed_m_s);
     let Targets {
         articulation_rad,
         tilt_rad,
@@ -45,26 +46,26 @@ pub(super) fn actuate(m: &Model<'_>, s: &mut State<'_>, t: f64) {
         m,
         &mut s.world,
         tilt_rad,
-        wheel_rad_s,
+        speed_m_s,
         articulation_rad,
         &s.command,
     );
 }
 
-/// Gravity for the table's tilt, the wheels at `wheel_rad_s` (braked with `None`), the steering
-/// at `articulation_rad` and the cylinders under `command`.
+/// Gravity for the table's tilt, the drive set for `speed_m_s` (braked with `None`), the
+/// steering at `articulation_rad` and the cylinders under `command`.
 pub(super) fn apply(
     m: &Model<'_>,
     w: &mut World<'_>,
     tilt_rad: f64,
-    wheel_rad_s: Option<f64>,
+    speed_m_s: Option<f64>,
     articulation_rad: f64,
     command: &Command,
 ) {
     w.set_gravity_tilt(tilt_rad);
-    w.drive_wheels(&m.contact, wheel_rad_s);
+    w.drive_wheels(&m.contact, speed_m_s, m.clock.dt);
     actuate::set_articulation(&mut w.physics, &w.vehicle, &m.contact, articulation_rad);
-    w.actuate_cylinders(command, &m.contact, m.clock.dt);
+    w.actuate_cylinders(command, m.clock.dt);
 }
 
 /// The manoeuvre's targets at time t, after the controller's speed limit.
@@ -111,62 +112,55 @@ impl World<'_> {
         self.physics.gravity = convert::vec(&g);
     }
 
-    /// The wheels: driven at `wheel_rad_s`, or with `None` braked. A braked wheel that still
-    /// turns is stopped by the speed servo (zero speed, at most the torque limit); once it has
-    /// stopped it is held at the spin angle where it stopped.
-    pub fn drive_wheels(&mut self, model: &ContactModel, wheel_rad_s: Option<f64>) {
-        match wheel_rad_s {
-            Some(rad_s) => {
-                self.brake_hold_rad = [None; 6];
-                actuate::set_wheel_speed(&mut self.physics, &self.vehicle, model, rad_s);
-            }
-            None => {
-                for t in Tyre::ALL {
-                    let i = t.index();
-                    if self.brake_hold_rad[i].is_none()
-                        && sense::wheel_spin_rate_rad_s(&self.physics, &self.vehicle, t).abs()
-                            < BRAKE_STOPPED_RAD_S
-                    {
-                        self.brake_hold_rad[i] =
-                            Some(sense::wheel_spin_rad(&self.physics, &self.vehicle, t));
-                    }
-                    match self.brake_hold_rad[i] {
-                        Some(hold) => {
-                            actuate::hold_wheel(&mut self.physics, &self.vehicle, model, t, hold)
-                        }
-                        None => actuate::set_one_wheel_speed(
-                            &mut self.physics,
-                            &self.vehicle,
-                            model,
-                            t,
-                            0.0,
-                        ),
-                    }
-                }
+    /// The wheels: the drive's pump set for `target_speed_m_s`, or with `None` at zero flow and
+    /// the parking brakes on. A braked wheel that still turns is slowed by the drive (its motor
+    /// pumping against the closed pump); once it has stopped its parking brake holds it at the
+    /// spin angle where it stopped.
+    pub fn drive_wheels(&mut self, model: &ContactModel, target_speed_m_s: Option<f64>, dt: f64) {
+        let spins =
+            Tyre::ALL.map(|t| sense::wheel_spin_rate_rad_s(&self.physics, &self.vehicle, t));
+        let torques = self
+            .drive
+            .step(target_speed_m_s, self.speed_m_s(), &spins, dt);
+        actuate::set_wheel_torques(&mut self.physics, &self.vehicle, &torques);
+        for t in Tyre::ALL {
+            let i = t.index();
+            let before = self.brake_hold_rad[i];
+            self.brake_hold_rad[i] = match target_speed_m_s {
+                Some(_) => None,
+                None => before.or_else(|| {
+                    (spins[i].abs() < BRAKE_STOPPED_RAD_S)
+                        .then(|| sense::wheel_spin_rad(&self.physics, &self.vehicle, t))
+                }),
+            };
+            if self.brake_hold_rad[i] != before {
+                let hold = self.brake_hold_rad[i];
+                actuate::set_brake(&mut self.physics, &self.vehicle, model, t, hold);
             }
         }
     }
 
-    /// The actuator stage: each held command through the hydraulic model into its servo.
-    pub fn actuate_cylinders(&mut self, command: &Command, model: &ContactModel, dt: f64) {
+    /// Each held command through the hydraulic model into the oil spring on its leg's hinge:
+    /// the cylinder's stiffness and force bound turned into the hinge's through the mounting
+    /// triangle's lever arm at the present swing, its rest length into a rest swing.
+    pub fn actuate_cylinders(&mut self, command: &Command, dt: f64) {
+        let pose = sense::measured_pose(&self.physics, &self.vehicle);
         for id in CylinderId::ALL {
             let i = id.index();
             let mechanism = self.chassis.mechanism(id.kind);
             let resolved = crate::hydraulics::resolve_swing(mechanism, command.cylinder(id));
             let out = self.cylinders[i].step(&resolved, dt);
-            let (lo, hi) = mechanism.stroke_limits();
-            self.target_length_m[i] =
-                (self.target_length_m[i] + out.target_speed_m_s * dt).clamp(lo, hi);
-            let max_force = out.symmetric_max_force_n(self.last_force_n[i]);
-            actuate::set_cylinder(
-                &mut self.physics,
-                &self.vehicle,
-                model,
-                i,
-                self.target_length_m[i],
-                out.target_speed_m_s,
-                max_force,
-            );
+            let swing = pose.swing(id);
+            let length = mechanism.length(swing);
+            // dL/dθ: the lever arm; positive, a longer cylinder is a larger swing.
+            let arm = mechanism.length_rate(swing);
+            let spring = HingeSpring {
+                rest_rad: swing + (out.rest_length_m - length) / arm,
+                stiffness_n_m_rad: out.stiffness_n_m * arm * arm,
+                damping_n_m_s_rad: out.damping_n_s_m * arm * arm,
+                max_torque_n_m: out.force_bound_n(length) * arm,
+            };
+            actuate::set_cylinder(&mut self.physics, &self.vehicle, i, &spring);
         }
     }
 }

@@ -4,10 +4,12 @@
 //! `mj_step`:
 //!
 //! ```text
-//! before t = 0:  settle         brakes on, cylinders holding, nothing logged or controlled
+//! before t = 0:  settle         standing as the manoeuvre starts (on the brakes, or held by the
+//!                               drive), cylinders holding, nothing logged or controlled
 //! each step:     control tick   (every control period) sense -> controller.update(obs) -> hold
 //!                actuate        the manoeuvre's targets (speed, articulation, table tilt), the
-//!                               wheels, the steering and the cylinders through the hydraulics
+//!                               drive's wheel torques or the brakes, the steering, and the
+//!                               cylinders' oil springs through the hydraulics
 //!                physics step   the engine's substeps -> finite check -> read the cylinders back
 //!                log tick       (every log period) sense -> metrics -> the CSV row -> observer
 //!                               -> the manoeuvre's detectors
@@ -58,6 +60,8 @@ pub enum RunError {
     Terrain(#[from] crate::terrain::TerrainError),
     #[error("{0}")]
     Record(#[from] crate::record::RecordError),
+    #[error("{0}")]
+    Drive(crate::drive::DriveSpecError),
     #[error("cylinder {name}: {source}")]
     Cylinder {
         name: &'static str,

@@ -42,18 +42,20 @@ pub(super) fn advance(w: &mut World<'_>, dt: f64) -> Result<(), String> {
 }
 
 impl World<'_> {
-    /// Feed the engine's cylinder lengths, rates and forces back into the hydraulic model.
+    /// Feed the engine's cylinder lengths, rates and forces back into the hydraulic model:
+    /// the length and rate through the mounting triangle from the hinge's swing, the force from
+    /// the torque the hinge passed over its lever arm.
     pub fn observe_cylinders(&mut self) {
+        let pose = sense::measured_pose(&self.physics, &self.vehicle);
         for id in CylinderId::ALL {
-            let i = id.index();
-            let (length_m, rate_m_s) =
-                sense::cylinder_length_rate(&self.physics, &self.vehicle, id);
-            let force_n = sense::cylinder_force_n(&self.physics, &self.vehicle, i);
-            self.last_force_n[i] = force_n;
-            self.cylinders[i].observe(Measurement {
-                length_m,
-                rate_m_s,
-                force_n,
+            let mechanism = self.chassis.mechanism(id.kind);
+            let swing = pose.swing(id);
+            let arm = mechanism.length_rate(swing);
+            let rate = sense::swing_rate_rad_s(&self.physics, &self.vehicle, id);
+            self.cylinders[id.index()].observe(Measurement {
+                length_m: mechanism.length(swing),
+                rate_m_s: arm * rate,
+                force_n: sense::hinge_torque_n_m(&self.physics, &self.vehicle, id) / arm,
             });
         }
     }

@@ -3,7 +3,7 @@
 
 use super::world::World;
 use crate::metrics::{CylinderSample, FrameSample, GroupSample, Metrics, Sample, TyreSample};
-use crate::vehicle::{convert, sense};
+use crate::vehicle::sense;
 use chassis_model::{BodyId, CylinderId, Tyre};
 use controllers::{FrameState, Observation};
 use nalgebra::{Point3, Vector3};
@@ -24,15 +24,10 @@ pub fn take(w: &World<'_>, time_s: f64) -> Sample {
         cm_m: Point3::from(w.groups[i].cm_m),
         cm_accel_m_s2: w.cm_accel[i],
     };
-    let frame = |id: BodyId| {
-        let b = &w.physics.bodies[w.vehicle.body(id)];
-        FrameSample {
-            world_from_frame: w.pose(id).rotation,
-            angular_velocity_rad_s: convert::to_vec(b.angvel()),
-        }
+    let frame = |id: BodyId| FrameSample {
+        world_from_frame: w.pose(id).rotation,
+        angular_velocity_rad_s: sense::body_velocity(&w.physics, &w.vehicle, id).1,
     };
-    let rear = w.pose(BodyId::RearFrame);
-    let rear_v = convert::to_vec(w.physics.bodies[w.vehicle.body(BodyId::RearFrame)].linvel());
     let cylinders = CylinderId::ALL.map(|id| {
         let s = w.cylinders[id.index()].state();
         CylinderSample {
@@ -57,7 +52,7 @@ pub fn take(w: &World<'_>, time_s: f64) -> Sample {
         rear: group(2),
         front_frame: frame(BodyId::FrontFrame),
         rear_frame: frame(BodyId::RearFrame),
-        speed_m_s: rear_v.dot(&(rear.rotation * Vector3::x())),
+        speed_m_s: w.speed_m_s(),
         articulation_rad: sense::measured_pose(&w.physics, &w.vehicle).articulation_rad,
         cylinders,
         body_ground_contact: touching,

@@ -1,6 +1,8 @@
-//! Settling before t = 0: the machine, placed just above the ground, lands and comes to rest
-//! with its brakes on, the articulation at its starting target and the cylinders holding.
-//! Nothing is logged and the controller is not asked.
+//! Settling before t = 0: the machine, placed just above the ground, lands and comes to rest as
+//! its manoeuvre starts: on its parking brakes, or (a manoeuvre that drives) held by the drive
+//! at zero speed with the brakes off, so its wheels settle into the loads they will roll with;
+//! the articulation at its starting target and the cylinders holding. Nothing is logged and the
+//! controller is not asked.
 
 use super::{Model, State, actuate, physics};
 use controllers::Command;
@@ -9,6 +11,7 @@ use controllers::Command;
 pub(super) fn settle(m: &Model<'_>, s: &mut State<'_>) {
     let scenario = m.scenario;
     let dt = m.clock.dt;
+    let speed_m_s = (!scenario.brakes_applied(0.0)).then_some(0.0);
     for k in 0..m.clock.settle_steps {
         let tilt_rad = scenario.ground_tilt_rad(0.0) - s.world.terrain.slope_rad();
         let articulation_rad = scenario.target_articulation_rad(0.0);
@@ -16,7 +19,7 @@ pub(super) fn settle(m: &Model<'_>, s: &mut State<'_>) {
             m,
             &mut s.world,
             tilt_rad,
-            None,
+            speed_m_s,
             articulation_rad,
             &Command::hold(),
         );

@@ -1,14 +1,15 @@
-//! The world of one run: engine, vehicle, terrain and the cylinders' hydraulic state, built from
-//! the scenario and the chassis (the machine placed just above the ground). The stages that
-//! change it are in their own files: `actuate` (gravity, wheels, steering, cylinders) and
-//! `physics` (the engine's step and what is read back after it).
+//! The world of one run: engine, vehicle, terrain, and the hydraulic state of the cylinders and
+//! of the drive, built from the scenario and the chassis (the machine placed just above the
+//! ground). The stages that change it are in their own files: `actuate` (gravity, wheels,
+//! steering, cylinders) and `physics` (the engine's step and what is read back after it).
 
 use super::RunError;
+use crate::drive::{Drive, DriveSpec};
 use crate::hydraulics::{Cylinder, CylinderSpec};
 use crate::scenario::Scenario;
 use crate::terrain::{Terrain, insert_ground};
-use crate::vehicle::{ContactModel, Vehicle, build_vehicle, convert, sense};
-use chassis_model::{BodyId, Chassis, CylinderId, Kinematics, Pose};
+use crate::vehicle::{ContactModel, Vehicle, actuate, build_vehicle, convert, sense};
+use chassis_model::{BodyId, Chassis, CylinderId, Kinematics, Pose, Tyre};
 use nalgebra::{Isometry3, Translation3, Vector3};
 use rapier3d::prelude::*;
 
@@ -23,9 +24,7 @@ pub struct World<'a> {
     pub physics: PhysicsWorld,
     pub vehicle: Vehicle,
     pub cylinders: Vec<Cylinder>,
-    /// The cylinders' servo targets, integrated from the hydraulic model's speeds.
-    pub target_length_m: [f64; 6],
-    pub last_force_n: [f64; 6],
+    pub drive: Drive,
     /// Mass, CM and CM velocity of the whole machine, the front group and the rear group after
     /// the last step, and the mean CM accelerations over it: the change of momentum per step is
     /// exactly the external force.
@@ -33,8 +32,8 @@ pub struct World<'a> {
     /// Those accelerations through the scenario's low-pass filter (`rollover.accel_filter_hz`).
     pub cm_accel: [Vector3<f64>; 3],
     pub(super) accel_filter_hz: f64,
-    /// While the brakes are on, the spin angle each wheel is held at (where it stopped);
-    /// `None` while it is driven or still being stopped.
+    /// While the parking brakes are on, the spin angle each wheel is held at (where it
+    /// stopped); `None` while it is driven or still being stopped.
     pub(super) brake_hold_rad: [Option<f64>; 6],
 }
 
@@ -51,7 +50,7 @@ impl<'a> World<'a> {
         p.dt = scenario.timing.dt_s as f32;
         p.num_solver_iterations = scenario.timing.solver_iterations as usize;
         p.warmstart_joints = true;
-        p.num_internal_pgs_iterations = crate::vehicle::PGS_ITERATIONS;
+        p.num_internal_pgs_iterations = scenario.timing.pgs_iterations as usize;
         p.friction_in_bias_pass = crate::vehicle::FRICTION_IN_BIAS_PASS;
         insert_ground(&terrain, &mut physics.bodies, &mut physics.colliders);
 
@@ -64,7 +63,7 @@ impl<'a> World<'a> {
             .map(|id| {
                 Cylinder::new(
                     CylinderSpec::from_chassis(chassis, id.kind),
-                    vehicle.assembly_length_m[id.index()],
+                    chassis.mechanism(id.kind).length(pose.swing(*id)),
                 )
                 .map_err(|source| RunError::Cylinder {
                     name: id.name(),
@@ -72,19 +71,22 @@ impl<'a> World<'a> {
                 })
             })
             .collect::<Result<Vec<_>, _>>()?;
+        let drive = Drive::new(DriveSpec::from_chassis(chassis)).map_err(RunError::Drive)?;
+        // The machine is assembled with its parking brakes on, at spin angle zero.
+        for t in Tyre::ALL {
+            actuate::set_brake(&mut physics, &vehicle, model, t, Some(0.0));
+        }
         let groups = groups(&physics, &vehicle);
         Ok(Self {
             chassis,
-            target_length_m: vehicle.assembly_length_m,
-            last_force_n: [0.0; 6],
             terrain,
             physics,
             vehicle,
             cylinders,
+            drive,
             groups,
             cm_accel: [Vector3::zeros(); 3],
             accel_filter_hz: scenario.rollover.accel_filter_hz,
-            // The machine is assembled with its brakes on, at spin angle zero.
             brake_hold_rad: [Some(0.0); 6],
         })
     }
@@ -96,6 +98,13 @@ impl<'a> World<'a> {
     /// A body's world pose, f64.
     pub fn pose(&self, id: BodyId) -> Isometry3<f64> {
         sense::body_pose(&self.physics, &self.vehicle, id)
+    }
+
+    /// The machine's forward speed, m/s: the rear frame's velocity along its own x.
+    pub fn speed_m_s(&self) -> f64 {
+        let rear = self.pose(BodyId::RearFrame);
+        let (v, _) = sense::body_velocity(&self.physics, &self.vehicle, BodyId::RearFrame);
+        v.dot(&(rear.rotation * Vector3::x()))
     }
 }
 
@@ -114,7 +123,7 @@ pub(super) fn groups(physics: &PhysicsWorld, vehicle: &Vehicle) -> [Group; 3] {
         let b = &physics.bodies[*h];
         let m = f64::from(b.mass());
         let c = convert::to_vec(b.center_of_mass());
-        let v = convert::to_vec(b.linvel());
+        let (v, _) = sense::body_velocity(physics, vehicle, *id);
         let slot = if id.frame() == chassis_model::FrameId::Front {
             1
         } else {
@@ -168,9 +177,10 @@ mod tests {
     use super::*;
     use controllers::Command;
 
-    /// Braked while rolling, each wheel is first stopped by the speed servo and then held
-    /// where it stopped: the machine comes to rest a little beyond where the brakes went on and
-    /// stays there, instead of being pulled back to an angle latched while it still rolled.
+    /// Braked while rolling, the machine is first stopped by the drive (its pump at zero flow)
+    /// and each wheel then held by its parking brake where it stopped: the machine comes to
+    /// rest a little beyond where the brakes went on and stays there, instead of being pulled
+    /// back to an angle latched while it still rolled.
     #[test]
     fn brakes_applied_while_rolling_stop_the_wheels_then_hold_them() {
         let scenario = Scenario::default_embedded();
@@ -179,10 +189,10 @@ mod tests {
         let mut w = World::new(&scenario, &chassis, &model).expect("world");
         let dt = scenario.timing.dt_s;
         let steps = |s: f64| (s / dt).round() as usize;
-        let run = |w: &mut World<'_>, seconds: f64, wheel_rad_s: Option<f64>| {
+        let run = |w: &mut World<'_>, seconds: f64, speed_m_s: Option<f64>| {
             for _ in 0..steps(seconds) {
-                w.drive_wheels(&model, wheel_rad_s);
-                w.actuate_cylinders(&Command::hold(), &model, dt);
+                w.drive_wheels(&model, speed_m_s, dt);
+                w.actuate_cylinders(&Command::hold(), dt);
                 w.physics.step();
                 w.observe_cylinders();
                 w.after_step(dt);
@@ -190,7 +200,7 @@ mod tests {
             w.pose(BodyId::RearFrame).translation.x
         };
         run(&mut w, 0.5, None);
-        let braked_at = run(&mut w, 1.5, Some(1.0 / chassis.wheel_radius()));
+        let braked_at = run(&mut w, 1.5, Some(1.0));
         assert!(w.brake_hold_rad.iter().all(Option::is_none));
         let stopped = run(&mut w, 1.0, None);
         assert!(w.brake_hold_rad.iter().all(Option::is_some));
@@ -214,7 +224,7 @@ mod tests {
             World::new(&scenario, &chassis, &ContactModel::for_chassis(&chassis)).expect("world");
         assert_eq!(w.divergence(), None);
         let h = w.vehicle.body(BodyId::Leg(CylinderId::ALL[3]));
-        w.physics.bodies[h].set_linvel(Vector::new(f32::NAN, 0.0, 0.0), true);
+        w.physics.bodies[h].set_translation(Vector::new(f32::NAN, 0.0, 0.0), true);
         let report = w.divergence().expect("diverged");
         assert!(report.contains("leg_front_right"), "{report}");
     }

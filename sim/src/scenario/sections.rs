@@ -126,6 +126,8 @@ pub struct Timing {
     pub dt_s: f64,
     /// The engine's solver iterations per step, which are substeps in rapier (TGS-soft).
     pub solver_iterations: u32,
+    /// Projected Gauss-Seidel sweeps over the constraints in each substep.
+    pub pgs_iterations: u32,
     /// Controller period, s; a whole number of physics steps.
     pub control_period_s: f64,
     /// Time before t = 0 in which the machine, placed a millimetre above the ground, lands and
@@ -139,6 +141,7 @@ impl Default for Timing {
         Self {
             dt_s: 0.0025,
             solver_iterations: 4,
+            pgs_iterations: 2,
             control_period_s: 0.01,
             // The landing's tyre bounce dies out in about 0.3 s (ζ ≈ 0.3 at 16 Hz).
             settle_s: 0.5,

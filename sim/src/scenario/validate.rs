@@ -121,6 +121,10 @@ pub(crate) fn validate(s: &Scenario, limits: &Limits) -> Result<(), Vec<Problem>
         let n = s.timing.solver_iterations;
         c.fail("timing.solver_iterations", format!("{n} is outside 1..=64"));
     }
+    if !(1..=64).contains(&s.timing.pgs_iterations) {
+        let n = s.timing.pgs_iterations;
+        c.fail("timing.pgs_iterations", format!("{n} is outside 1..=64"));
+    }
     c.multiple_of_dt("timing.control_period_s", s.timing.control_period_s, dt);
     c.range("timing.settle_s", s.timing.settle_s, 0.0, 60.0);
     c.multiple_of_dt("output.log_period_s", s.output.log_period_s, dt);

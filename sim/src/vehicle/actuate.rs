@@ -1,102 +1,127 @@
-//! Driving the vehicle's joint motors: the actuator stage's only contact with the engine.
+//! Driving the vehicle's joints: the actuator stage's only contact with the engine.
 
-use super::{ContactModel, Vehicle};
-use chassis_model::Tyre;
+use super::{ContactModel, Vehicle, convert};
+use chassis_model::{BodyId, Kinematics, Tyre};
+use nalgebra::{UnitQuaternion, Vector3};
 use rapier3d::prelude::*;
 
-/// Every wheel's speed servo: `wheel_rad_s` about the axle.
-pub fn set_wheel_speed(
-    world: &mut PhysicsWorld,
-    vehicle: &Vehicle,
-    model: &ContactModel,
-    wheel_rad_s: f64,
-) {
-    for t in Tyre::ALL {
-        set_one_wheel_speed(world, vehicle, model, t, wheel_rad_s);
-    }
+/// The engine's angle about axis `axis` (0 x, 1 y, 2 z) of a joint's relative rotation, as its
+/// limit rows measure it: twice the angle of the rotation's quaternion component about that
+/// axis. For a rotation about that axis alone it is the rotation angle; combined with rotations
+/// about the other axes it is not the yaw-pitch-roll chain's angle.
+fn limit_angle(q: &UnitQuaternion<f64>, axis: usize) -> f64 {
+    let s = if q.w < 0.0 { -1.0 } else { 1.0 };
+    2.0 * (s * q.imag()[axis]).atan2(s * q.w)
 }
 
-/// One wheel's speed servo: `wheel_rad_s` about the axle, up to the torque limit (at zero, the
-/// brake stopping a wheel that still turns).
-pub fn set_one_wheel_speed(
-    world: &mut PhysicsWorld,
-    vehicle: &Vehicle,
-    model: &ContactModel,
-    tyre: Tyre,
-    wheel_rad_s: f64,
-) {
-    if let Some(j) = world
-        .impulse_joints
-        .get_mut(vehicle.wheels[tyre.index()], true)
-    {
-        j.data.set_motor_velocity(
-            JointAxis::AngY,
-            wheel_rad_s as f32,
-            model.drive_damping_n_m_s,
-        );
-    }
+/// The same as the engine's motor rows measure it: twice the arcsine of that component.
+fn motor_angle(q: &UnitQuaternion<f64>, axis: usize) -> f64 {
+    let s = if q.w < 0.0 { -1.0 } else { 1.0 };
+    2.0 * (s * q.imag()[axis]).clamp(-1.0, 1.0).asin()
 }
 
-/// One wheel's brake holding: its spin angle kept at `hold_rad` (as
-/// [`super::sense::wheel_spin_rad`] reads it) by a stiff servo, up to the torque limit.
-pub fn hold_wheel(
-    world: &mut PhysicsWorld,
-    vehicle: &Vehicle,
-    model: &ContactModel,
-    tyre: Tyre,
-    hold_rad: f64,
-) {
-    if let Some(j) = world
-        .impulse_joints
-        .get_mut(vehicle.wheels[tyre.index()], true)
-    {
-        j.data.set_motor(
-            JointAxis::AngY,
-            hold_rad as f32,
-            0.0,
-            model.brake_stiffness_n_m_rad,
-            model.brake_damping_n_m_s_rad,
-        );
-    }
-}
-
-/// The steering servo's target angle.
+/// The waist: the steering servo's target yaw, and every axis' limits, given as the yaw, pitch
+/// and roll of the kinematics' chain (the hinge angles of the real waist) and written in the
+/// engine's own angle for the frames' present pitch and roll. The two differ by a second-order
+/// cross term (0.9° of yaw at 30° yaw with 10° of pitch and roll), which let the waist pass its
+/// ±30° stops by up to several degrees.
 pub fn set_articulation(
     world: &mut PhysicsWorld,
     vehicle: &Vehicle,
     model: &ContactModel,
     target_rad: f64,
 ) {
-    if let Some(j) = world.impulse_joints.get_mut(vehicle.waist, true) {
-        j.data.set_motor_position(
-            JointAxis::AngZ,
-            target_rad as f32,
-            model.steering_stiffness_n_m_rad,
-            model.steering_damping_n_m_s_rad,
-        );
+    let now = super::sense::measured_pose(world, vehicle);
+    let chain = |yaw: f64, pitch: f64, roll: f64| UnitQuaternion::from_euler_angles(roll, pitch, yaw);
+    let (yaw, pitch, roll) = (now.articulation_rad, now.waist_pitch_rad, now.waist_roll_rad);
+    let Some(j) = world.impulse_joints.get_mut(vehicle.waist, true) else {
+        return;
+    };
+    j.data.set_motor_position(
+        JointAxis::AngZ,
+        motor_angle(&chain(target_rad, pitch, roll), 2) as f32,
+        model.steering_stiffness_n_m_rad,
+        model.steering_damping_n_m_s_rad,
+    );
+    let [yaw_range, pitch_range, roll_range] = vehicle.waist_ranges_rad;
+    let limits = [
+        (JointAxis::AngZ, 2, yaw_range.map(|r| r.map(|a| chain(a, pitch, roll)))),
+        (JointAxis::AngY, 1, pitch_range.map(|r| r.map(|a| chain(yaw, a, roll)))),
+        (JointAxis::AngX, 0, roll_range.map(|r| r.map(|a| chain(yaw, pitch, a)))),
+    ];
+    for (axis, index, ends) in limits {
+        if let Some([lo, hi]) = ends {
+            j.data.set_limits(
+                axis,
+                [limit_angle(&lo, index) as f32, limit_angle(&hi, index) as f32],
+            );
+        }
     }
 }
 
-/// One cylinder's servo: track `length_m` moving at `speed_m_s`, with at most `max_force_n`.
-pub fn set_cylinder(
+/// One cylinder as the engine sees it: a spring-damper on its leg's hinge.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HingeSpring {
+    pub rest_rad: f64,
+    pub stiffness_n_m_rad: f64,
+    pub damping_n_m_s_rad: f64,
+    pub max_torque_n_m: f64,
+}
+
+/// One cylinder's spring on its leg's hinge: an implicit spring-damper motor bounded by the
+/// relief limit.
+pub fn set_cylinder(world: &mut PhysicsWorld, vehicle: &Vehicle, index: usize, s: &HingeSpring) {
+    if let Some(j) = world.impulse_joints.get_mut(vehicle.hinges[index], true) {
+        j.data.set_motor_model(JointAxis::AngX, MotorModel::ForceBased);
+        j.data.set_motor_position(
+            JointAxis::AngX,
+            s.rest_rad as f32,
+            s.stiffness_n_m_rad as f32,
+            s.damping_n_m_s_rad as f32,
+        );
+        j.data
+            .set_motor_max_force(JointAxis::AngX, s.max_torque_n_m as f32);
+    }
+}
+
+/// The same torque on every wheel about its axle, the reaction on its carrier.
+pub fn set_wheel_torques(world: &mut PhysicsWorld, vehicle: &Vehicle, torque_n_m: &[f64; 6]) {
+    for (_, h) in &vehicle.bodies {
+        world.bodies[*h].reset_torques(false);
+    }
+    for t in Tyre::ALL {
+        let wheel = vehicle.body(BodyId::Wheel(t));
+        let carrier = vehicle.body(BodyId::Leg(Kinematics::wheel_carrier(t)));
+        let axle = convert::to_isometry(world.bodies[wheel].position()).rotation * Vector3::y();
+        let torque = convert::vec(&(axle * torque_n_m[t.index()]));
+        world.bodies[wheel].add_torque(torque, false);
+        world.bodies[carrier].add_torque(-torque, false);
+    }
+}
+
+/// A wheel's parking brake: holding its spin at `hold_rad`, or (`None`) released.
+pub fn set_brake(
     world: &mut PhysicsWorld,
     vehicle: &Vehicle,
     model: &ContactModel,
-    index: usize,
-    length_m: f64,
-    speed_m_s: f64,
-    max_force_n: f64,
+    tyre: Tyre,
+    hold_rad: Option<f64>,
 ) {
-    let offset = length_m - vehicle.assembly_length_m[index];
-    if let Some(j) = world.impulse_joints.get_mut(vehicle.cylinders[index], true) {
-        j.data.set_motor(
-            JointAxis::LinX,
-            offset as f32,
-            speed_m_s as f32,
-            model.cylinder_stiffness_n_m,
-            model.cylinder_damping_n_s_m,
-        );
-        j.data
-            .set_motor_max_force(JointAxis::LinX, max_force_n as f32);
+    if let Some(j) = world.impulse_joints.get_mut(vehicle.wheels[tyre.index()], true) {
+        match hold_rad {
+            Some(hold) => {
+                j.data.set_motor_model(JointAxis::AngY, MotorModel::ForceBased);
+                j.data.set_motor(
+                    JointAxis::AngY,
+                    hold as f32,
+                    0.0,
+                    model.brake_stiffness_n_m_rad,
+                    model.brake_damping_n_m_s_rad,
+                );
+                j.data
+                    .set_motor_max_force(JointAxis::AngY, model.brake_max_torque_n_m);
+            }
+            None => j.data.motor_axes.remove(JointAxesMask::ANG_Y),
+        }
     }
 }

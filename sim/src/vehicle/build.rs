@@ -9,25 +9,19 @@ use rapier3d::prelude::*;
 /// Collision group of the vehicle: its bodies never collide with each other.
 const VEHICLE: Group = Group::GROUP_1;
 
-/// The engine-side model of the machine's drives and tyres: servo gains that make a driven
-/// joint as rigid as the engine allows (numerical choices), and the tyre and wheel-motor
-/// values, which are the chassis description's.
+/// The engine-side model of the machine's drives and tyres: the steering servo's gains (a
+/// numerical choice that makes the waist as rigid as the engine allows) and the tyre values,
+/// which are the chassis description's.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactModel {
-    /// Cylinder position servo: N/m and N·s/m (the valve and oil column, stiff).
-    pub cylinder_stiffness_n_m: f32,
-    pub cylinder_damping_n_s_m: f32,
     /// Steering servo: N·m/rad and N·m·s/rad.
     pub steering_stiffness_n_m_rad: f32,
     pub steering_damping_n_m_s_rad: f32,
-    /// Drive motor: N·m·s/rad per rad/s of speed error, and the torque limit per wheel (also
-    /// the brake's holding torque).
-    pub drive_damping_n_m_s: f32,
-    pub drive_max_torque_n_m: f32,
-    /// Brake: a position servo on the wheel's spin that holds the angle at which the brake went
-    /// on, N·m/rad and N·m·s/rad, up to the torque limit.
+    /// Parking brake: a servo on the wheel's spin angle holding the angle at which the brake
+    /// went on, N·m/rad and N·m·s/rad, up to the brake's torque.
     pub brake_stiffness_n_m_rad: f32,
     pub brake_damping_n_m_s_rad: f32,
+    pub brake_max_torque_n_m: f32,
     /// Tyre radial stiffness and damping, and the travel before the rim bottoms out.
     pub tyre_stiffness_n_m: f32,
     pub tyre_damping_n_s_m: f32,
@@ -38,24 +32,11 @@ impl ContactModel {
     pub fn for_chassis(chassis: &Chassis) -> Self {
         let w = &chassis.description().wheel;
         Self {
-            // The damping must stay well below k·dt: the engine turns (k, c) into an implicit
-            // spring whose position correction shrinks as c/(k·dt) grows. With c = 5e5 the
-            // parked legs drifted 0.5° in 3 s; with 5e3 they hold to 0.05°.
-            cylinder_stiffness_n_m: 5.0e7,
-            cylinder_damping_n_s_m: 5.0e3,
             steering_stiffness_n_m_rad: 5.0e6,
             steering_damping_n_m_s_rad: 2.0e5,
-            // A stiff speed servo: the wheel follows its target speed unless the torque limit
-            // binds.
-            drive_damping_n_m_s: 1.0e6,
-            drive_max_torque_n_m: w.max_torque_n_m as f32,
-            // The brake holds a position, not a zero speed: a speed servo corrects no angle, so
-            // the solver's residual each substep accumulates as a slow roll of the braked
-            // wheels. Parked on 30° at 2.5 ms substeps that roll was 5-13 mm/s along the
-            // contour; holding the angle it is under 0.01 mm/s. As for the cylinders the
-            // damping stays well below k·dt, so the servo stays a stiff spring.
             brake_stiffness_n_m_rad: 1.0e6,
             brake_damping_n_m_s_rad: 1.0e2,
+            brake_max_torque_n_m: w.brake_torque_n_m as f32,
             tyre_stiffness_n_m: w.radial_stiffness_n_m as f32,
             tyre_damping_n_s_m: w.radial_damping_n_s_m as f32,
             tyre_travel_m: w.radial_travel_m as f32,
@@ -72,12 +53,13 @@ pub struct Vehicle {
     /// Rear and front frame boxes (a frame touching the ground is a rollover).
     pub frame_colliders: [ColliderHandle; 2],
     pub waist: ImpulseJointHandle,
+    /// The waist's yaw, pitch and roll ranges (the chassis description's), rad; `None` for a
+    /// locked axis.
+    pub waist_ranges_rad: [Option<[f64; 2]>; 3],
     /// Leg hinges, in [`CylinderId::ALL`] order.
     pub hinges: [ImpulseJointHandle; 6],
-    /// Cylinder prismatic joints (barrel → rod), in [`CylinderId::ALL`] order.
-    pub cylinders: [ImpulseJointHandle; 6],
-    /// Cylinder lengths at assembly: the prismatic coordinate is measured from them.
-    pub assembly_length_m: [f64; 6],
+    /// Each cylinder's base B in its parent's frame and rod end C in its leg's frame.
+    pub cylinder_mounts: [(Point3<f64>, Point3<f64>); 6],
     /// Wheel spin joints, in tyre order.
     pub wheels: [ImpulseJointHandle; 6],
 }
@@ -100,7 +82,12 @@ fn vehicle_groups() -> InteractionGroups {
     InteractionGroups::new(VEHICLE, !VEHICLE, InteractionTestMode::And)
 }
 
-fn mass_properties(k: &Kinematics<'_>, chassis: &Chassis, body: BodyId) -> MassProperties {
+fn mass_properties(
+    k: &Kinematics<'_>,
+    chassis: &Chassis,
+    config: &chassis_model::Configuration,
+    body: BodyId,
+) -> MassProperties {
     let d = chassis.description();
     let (mass, cm) = k.body_cm_local(body);
     let mut inertia = match body {
@@ -112,22 +99,32 @@ fn mass_properties(k: &Kinematics<'_>, chassis: &Chassis, body: BodyId) -> MassP
             LegKind::Bogie => d.bogie.inertial.inertia_kg_m2,
         },
         BodyId::Wheel(_) => d.wheel.inertia_kg_m2,
-        // Slender tubes along x: m·L²/12 across, a thin shell's m·r² along.
-        BodyId::Barrel(c) | BodyId::Rod(c) => {
-            let (lo, _) = chassis.mechanism(c.kind).stroke_limits();
-            let across = mass * lo * lo / 12.0;
-            [mass * 0.04 * 0.04, across, across]
-        }
+        BodyId::Barrel(_) | BodyId::Rod(_) => unreachable!("cylinders are force elements"),
     };
     if let BodyId::Leg(_) = body {
         // The armature: every leg's hinge is its body's y axis.
         inertia[1] += d.hydraulics.hinge_armature_kg_m2;
     }
-    MassProperties::new(
+    let own = MassProperties::new(
         convert::point(&cm),
         mass as f32,
         Vector::new(inertia[0] as f32, inertia[1] as f32, inertia[2] as f32),
-    )
+    );
+    let body_from_world = config.body(body).inverse();
+    CylinderId::ALL
+        .iter()
+        .flat_map(|id| {
+            [
+                (Kinematics::cylinder_parent(*id), BodyId::Barrel(*id)),
+                (BodyId::Leg(*id), BodyId::Rod(*id)),
+            ]
+        })
+        .filter(|(carrier, _)| *carrier == body)
+        .fold(own, |sum, (_, half)| {
+            let (m, local) = k.body_cm_local(half);
+            let at = body_from_world * (config.body(half) * local);
+            sum + MassProperties::new(convert::point(&at), m as f32, Vector::ZERO)
+        })
 }
 
 /// Build the machine at a pose, with its rear frame at `world_from_rear`. Gravity, ground and
@@ -141,18 +138,17 @@ pub fn build_vehicle(
 ) -> Vehicle {
     let k = Kinematics::new(chassis);
     let config = k.configuration(pose);
-    let bodies: Vec<(BodyId, RigidBodyHandle)> = config
-        .bodies
-        .iter()
-        .map(|(id, g)| {
+    let bodies: Vec<(BodyId, RigidBodyHandle)> = BodyId::rigid()
+        .into_iter()
+        .map(|id| {
             let mut b = RigidBodyBuilder::dynamic()
-                .pose(convert::pose(&(world_from_rear * g)))
-                .additional_mass_properties(mass_properties(&k, chassis, *id))
+                .pose(convert::pose(&(world_from_rear * config.body(id))))
+                .additional_mass_properties(mass_properties(&k, chassis, &config, id))
                 .can_sleep(false);
             if matches!(id, BodyId::Wheel(_)) {
                 b = b.allow_fast_rotation(true);
             }
-            (*id, world.bodies.insert(b))
+            (id, world.bodies.insert(b))
         })
         .collect();
     let handle = |id: BodyId| find_body(&bodies, id);
@@ -244,15 +240,6 @@ pub fn build_vehicle(
             model.tyre_stiffness_n_m,
             model.tyre_damping_n_s_m,
         )
-        // Assembled with the brakes on: the spin angle is zero at assembly.
-        .motor_model(JointAxis::AngY, MotorModel::ForceBased)
-        .motor_position(
-            JointAxis::AngY,
-            0.0,
-            model.brake_stiffness_n_m_rad,
-            model.brake_damping_n_m_s_rad,
-        )
-        .motor_max_force(JointAxis::AngY, model.drive_max_torque_n_m)
         .contacts_enabled(false)
         .build();
         world
@@ -260,53 +247,28 @@ pub fn build_vehicle(
             .insert(handle(carrier), handle(BodyId::Wheel(t)), joint, true)
     });
 
-    let assembly_length_m = config.cylinder_length_m;
-    let cylinders = CylinderId::ALL.map(|id| {
+    let cylinder_mounts = CylinderId::ALL.map(|id| {
         let (b, c) = k.cylinder_ends(id, pose);
-        let parent = Kinematics::cylinder_parent(id);
-        let (barrel, rod) = (BodyId::Barrel(id), BodyId::Rod(id));
-        let base = SphericalJointBuilder::new()
-            .local_anchor1(local(parent, b))
-            .local_anchor2(Vector::ZERO)
-            .contacts_enabled(false);
-        world
-            .impulse_joints
-            .insert(handle(parent), handle(barrel), base, true);
-        let end = SphericalJointBuilder::new()
-            .local_anchor1(Vector::ZERO)
-            .local_anchor2(local(BodyId::Leg(id), c))
-            .contacts_enabled(false);
-        world
-            .impulse_joints
-            .insert(handle(rod), handle(BodyId::Leg(id)), end, true);
-        let l0 = assembly_length_m[id.index()];
-        let (lo, hi) = chassis.mechanism(id.kind).stroke_limits();
-        let ratings = chassis.ratings();
-        let actuator = PrismaticJointBuilder::new(Vector::X)
-            .local_anchor1(Vector::ZERO)
-            .local_anchor2(local(rod, b))
-            .limits([(lo - l0) as f32, (hi - l0) as f32])
-            .motor_model(MotorModel::ForceBased)
-            .motor_position(
-                0.0,
-                model.cylinder_stiffness_n_m,
-                model.cylinder_damping_n_s_m,
-            )
-            .motor_max_force(ratings.max_push_n as f32)
-            .contacts_enabled(false);
-        world
-            .impulse_joints
-            .insert(handle(barrel), handle(rod), actuator, true)
+        let parent = config.body(Kinematics::cylinder_parent(id));
+        let leg = config.body(BodyId::Leg(id));
+        (parent.inverse() * b, leg.inverse() * c)
     });
 
+    let waist_ranges_rad = chassis.waist_axes().map(|a| match a {
+        WaistAxis::Locked => None,
+        other => {
+            let (lo, hi) = other.range_deg();
+            Some([lo.to_radians(), hi.to_radians()])
+        }
+    });
     Vehicle {
+        waist_ranges_rad,
         bodies,
         wheel_colliders,
         frame_colliders,
         waist,
         hinges,
-        cylinders,
-        assembly_length_m,
+        cylinder_mounts,
         wheels,
     }
 }

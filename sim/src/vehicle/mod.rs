@@ -1,22 +1,27 @@
-//! The chassis as a Rapier articulated rigid-body model.
+//! The chassis as a Rapier articulated rigid-body model: a tree in reduced coordinates.
 //!
-//! Every body of [`chassis_model::BodyId`] becomes a rigid body placed where the kinematics puts
-//! it; the joints are all impulse joints (maximal coordinates), because the cylinders close a
-//! loop at every leg (frame → barrel → rod → leg → frame), impulse joints write back the
-//! constraint impulses the cylinder forces are read from, and a multibody tree with impulse
-//! loop closures, tried on the parked machine, diverged and ran ten times slower. The joints:
+//! The machine's fourteen bodies (two frames, six legs, six wheels) form one multibody rooted at
+//! the rear frame, whose coordinates are exactly the kinematics' joint coordinates (the waist's
+//! yaw, pitch and roll, the six swing angles), plus each tyre's radial travel and spin. No
+//! constraint row holds a joint together: the engine integrates the tree's generalized
+//! coordinates, so a light leg between a heavy frame and a wheel costs nothing in convergence.
+//! The only rows are the ground contacts, the joint limits, the steering servo and the six
+//! cylinders. The joints:
 //!
-//! - waist: one generic joint between the frames at W, linear axes locked, each rotation locked,
-//!   free with limits or driven, as the chassis description says (AngZ yaw, AngY pitch, AngX roll);
-//! - legs: a revolute hinge each, whose angle is the swing angle (both frames are parallel at
-//!   swing zero, so the joint's zero is the kinematics' zero);
-//! - wheels: one generic joint each, free to spin about the axle (a stiff speed servo with a
-//!   torque limit driving it; braked, a stiff servo holding the spin angle at which the wheel
-//!   stopped, up to the same limit) and to move along the frame's downward normal
+//! - waist: three hinges through W in the kinematics' order, yaw (steering, a stiff position
+//!   servo up to the waist's torque), then pitch, then roll (free with limits, or locked), joined
+//!   by two links without mass;
+//! - legs: a hinge each, whose coordinate is the swing angle, limited to the swing range (the
+//!   cylinder's stroke ends);
+//! - wheels: a joint each, free to spin about the axle (driven by a torque from the hydrostatic
+//!   drive, held by a parking brake spring) and to move along the frame's downward normal
 //!   against a spring-damper (the tyre's radial compliance, which makes the four-wheel front
-//!   support share its load instead of rocking on three wheels); the ball collider is the tyre;
-//! - cylinders: parent → barrel spherical at B, barrel → rod prismatic along B→C (the actuator),
-//!   rod → leg spherical at C. The idle spin of barrel and rod about their own axis is harmless.
+//!   support share its load); the ball collider is the tyre;
+//! - cylinders: no bodies. Each is a force element between its pins B and C; the hydraulic
+//!   model ([`crate::hydraulics`]) gives its oil spring, which acts on the leg's hinge through
+//!   the mounting triangle's lever arm (eqs 7-12) as an implicit spring-damper bounded by the
+//!   relief limits, as MuJoCo turns a tendon actuator into a generalized force. The barrel's
+//!   and rod's masses ride on the bodies they are pinned to.
 
 pub mod actuate;
 mod build;
@@ -24,10 +29,6 @@ pub mod convert;
 pub mod sense;
 
 pub use build::{ContactModel, Vehicle, build_vehicle};
-
-/// Projected Gauss-Seidel iterations per substep. Two instead of the engine's one cut the parked
-/// machine's creep on 30° from 12 mm/s to 3 mm/s for about a fifth more step time.
-pub const PGS_ITERATIONS: usize = 2;
 
 /// Solve tyre friction in the engine's position-correcting pass as well as in its velocity pass.
 /// By default friction sits out the correcting pass, so every joint correction may slide the

@@ -6,9 +6,44 @@ use chassis_model::{BodyId, CylinderId, Kinematics, Pose};
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 use rapier3d::prelude::*;
 
-/// A body's pose as f64.
+/// A body's pose as f64. The barrel and rod of a cylinder, which are no bodies of the physics,
+/// are placed on the line between its pins as the kinematics places them.
 pub fn body_pose(world: &PhysicsWorld, vehicle: &Vehicle, id: BodyId) -> Isometry3<f64> {
-    convert::to_isometry(world.bodies[vehicle.body(id)].position())
+    match id {
+        BodyId::Barrel(c) | BodyId::Rod(c) => {
+            let (b, e) = cylinder_ends(world, vehicle, c);
+            let rot = UnitQuaternion::rotation_between(&Vector3::x(), &(e - b))
+                .unwrap_or_else(UnitQuaternion::identity);
+            let origin = if matches!(id, BodyId::Barrel(_)) { b } else { e };
+            Isometry3::from_parts(nalgebra::Translation3::from(origin.coords), rot)
+        }
+        _ => convert::to_isometry(world.bodies[vehicle.body(id)].position()),
+    }
+}
+
+/// A body's CM velocity and angular velocity, world.
+pub fn body_velocity(
+    world: &PhysicsWorld,
+    vehicle: &Vehicle,
+    id: BodyId,
+) -> (Vector3<f64>, Vector3<f64>) {
+    let b = &world.bodies[vehicle.body(id)];
+    (convert::to_vec(b.linvel()), convert::to_vec(b.angvel()))
+}
+
+/// The steering angle, rad.
+pub fn articulation_rad(world: &PhysicsWorld, vehicle: &Vehicle) -> f64 {
+    measured_pose(world, vehicle).articulation_rad
+}
+
+/// A leg's swing rate, rad/s: its angular velocity relative to its parent about the hinge.
+pub fn swing_rate_rad_s(world: &PhysicsWorld, vehicle: &Vehicle, id: CylinderId) -> f64 {
+    let parent = vehicle.body(Kinematics::cylinder_parent(id));
+    let leg = vehicle.body(BodyId::Leg(id));
+    let rel = world.bodies[leg].angvel() - world.bodies[parent].angvel();
+    let axis = convert::to_isometry(world.bodies[parent].position()).rotation
+        * Kinematics::hinge_axis(id);
+    convert::to_vec(rel).dot(&axis)
 }
 
 /// The rotation angle of `child` relative to `parent` about `axis` (given in the parent's frame),
@@ -94,37 +129,33 @@ pub fn wheel_load_n(world: &PhysicsWorld, collider: ColliderHandle) -> f64 {
         / dt
 }
 
-/// A cylinder's pin-to-pin length and its rate, from the barrel's origin (B) and the rod's (C).
-pub fn cylinder_length_rate(world: &PhysicsWorld, vehicle: &Vehicle, id: CylinderId) -> (f64, f64) {
-    let barrel = &world.bodies[vehicle.body(BodyId::Barrel(id))];
-    let rod = &world.bodies[vehicle.body(BodyId::Rod(id))];
-    let (b, c) = (barrel.translation(), rod.translation());
-    let axis = c - b;
-    let length = axis.length();
-    let rel = rod.velocity_at_point(c) - barrel.velocity_at_point(b);
-    let rate = if length > 0.0 {
-        rel.dot(axis) / length
-    } else {
-        0.0
-    };
-    (f64::from(length), f64::from(rate))
-}
-
-/// A cylinder's force, N, positive pushing: its servo's and its end stops' impulses over the
-/// last substep (joint impulses are per substep).
-pub fn cylinder_force_n(world: &PhysicsWorld, vehicle: &Vehicle, index: usize) -> f64 {
+/// The torque a leg's hinge passed to the leg about its swing axis over the last substep, N·m,
+/// positive swinging it down: the cylinder's spring (the hinge's motor) and its stroke ends (the
+/// hinge's limits), from the engine's impulses (per substep).
+pub fn hinge_torque_n_m(world: &PhysicsWorld, vehicle: &Vehicle, id: CylinderId) -> f64 {
     let p = &world.integration_parameters;
     let per_step = p.num_solver_iterations as f64 / f64::from(p.dt);
     world
         .impulse_joints
-        .get(vehicle.cylinders[index])
+        .get(vehicle.hinges[id.index()])
         .map_or(0.0, |j| {
-            let motor = j.data.motor(JointAxis::LinX).map_or(0.0, |m| m.impulse);
-            let limit = j.data.limits(JointAxis::LinX).map_or(0.0, |l| l.impulse);
-            // The impulse is the reaction on the barrel along +x (towards the rod end): a push
-            // appears as a negative reaction.
+            let motor = j.data.motor(JointAxis::AngX).map_or(0.0, |m| m.impulse);
+            let limit = j.data.limits(JointAxis::AngX).map_or(0.0, |l| l.impulse);
+            // The engine reports the impulse on the parent: the leg gets its opposite.
             -f64::from(motor + limit) * per_step
         })
+}
+
+/// A cylinder's base B and rod end C, world.
+pub fn cylinder_ends(
+    world: &PhysicsWorld,
+    vehicle: &Vehicle,
+    id: CylinderId,
+) -> (nalgebra::Point3<f64>, nalgebra::Point3<f64>) {
+    let (b, c) = vehicle.cylinder_mounts[id.index()];
+    let parent = body_pose(world, vehicle, Kinematics::cylinder_parent(id));
+    let leg = body_pose(world, vehicle, BodyId::Leg(id));
+    (parent * b, leg * c)
 }
 
 /// Whether a frame's box carries any ground load: the machine lies on its body.

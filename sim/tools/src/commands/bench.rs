@@ -74,7 +74,7 @@ pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
         "dt_s: {}  solver substeps: {}  pgs iterations: {}",
         t.dt_s,
         t.solver_iterations,
-        sim::vehicle::PGS_ITERATIONS
+        t.pgs_iterations
     );
     println!("runs: {}", rates.len());
     println!("median steps_per_s: {:.0}", median(rates));

@@ -1,0 +1,92 @@
+//! The wheel loads of the machine standing or rolling freely on level ground: its two groups as
+//! rigid bodies joined at the waist, whose pitch and roll are free, every tyre carrying only a
+//! vertical load (wheels free to roll, no drive torque).
+//!
+//! That makes the loads statically determinate for a machine symmetric about its centre plane:
+//! the rear group stands on its two tyres and the waist W, so the moments about W give its tyre
+//! loads and the load it hangs on the front group at W; the front group stands on its bogies'
+//! forward and rear tyres and carries that load at W, so the moments about W give the split
+//! between them. Where the front group's resultant lies behind the bogies' hinges, the forward
+//! tyres carry less than the rear ones.
+//!
+//! A machine parked on its brakes is statically indeterminate instead: friction can hold any
+//! split the tyres' springs leave it with (the even one of its assembly, for one).
+//!
+//! ```
+//! use chassis_model::{Chassis, Pose, statics};
+//! let chassis = Chassis::default_asset().expect("shipped chassis");
+//! let loads = statics::free_rolling_loads(&chassis, &Pose::nominal(&chassis));
+//! let weight = chassis.total_mass() * chassis_model::GRAVITY_M_S2;
+//! assert!((loads.iter().sum::<f64>() - weight).abs() < 1e-6 * weight);
+//! ```
+
+use crate::kinematics::{BodyId, Kinematics, Pose};
+use crate::model::{Chassis, FrameId, Tyre, WheelMount};
+
+/// Each tyre's vertical load, N, in tyre order, for the machine at `pose` on level ground with
+/// its waist straight (the pose's swings mirrored left to right are assumed: the left side's
+/// are used for the moments).
+pub fn free_rolling_loads(chassis: &Chassis, pose: &Pose) -> [f64; 6] {
+    let k = Kinematics::new(chassis);
+    let config = k.configuration(pose);
+    let g = crate::GRAVITY_M_S2;
+    // The moment arms are fore-aft distances from W in the rear frame (level ground).
+    let x_of = |mount: WheelMount| {
+        Tyre::ALL
+            .iter()
+            .find(|t| t.mount == mount)
+            .map_or(0.0, |t| config.wheel_centres[t.index()].x)
+    };
+    let group = |frame: FrameId| {
+        let (mut m, mut mx) = (0.0, 0.0);
+        for id in BodyId::all() {
+            if id.frame() == frame {
+                let (mass, local) = k.body_cm_local(id);
+                m += mass;
+                mx += mass * (config.body(id) * local).x;
+            }
+        }
+        (m, mx)
+    };
+    let (rear_mass, rear_moment) = group(FrameId::Rear);
+    let (front_mass, front_moment) = group(FrameId::Front);
+    // Rear group: two tyres at x_r and the waist at 0; moments about W.
+    let x_r = x_of(WheelMount::RearLeg);
+    let rear_each = g * rear_moment / (2.0 * x_r);
+    let at_waist = g * rear_mass - 2.0 * rear_each;
+    // Front group: forward tyres at x_f, rear tyres at x_a, the rear group's load at W.
+    let (x_f, x_a) = (x_of(WheelMount::BogieFront), x_of(WheelMount::BogieRear));
+    let front_each = (g * front_moment - (g * front_mass + at_waist) * x_a) / (2.0 * (x_f - x_a));
+    let aft_each = 0.5 * (g * front_mass + at_waist) - front_each;
+    Tyre::ALL.map(|t| match t.mount {
+        WheelMount::RearLeg => rear_each,
+        WheelMount::BogieFront => front_each,
+        WheelMount::BogieRear => aft_each,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The front group's resultant (its own weight and the rear group's share at W) lies
+    /// behind the bogies' hinges on the shipped chassis, so each bogie's forward tyre carries
+    /// about a quarter of its rear one's load; the moments balance.
+    #[test]
+    fn the_shipped_bogies_forward_tyres_carry_a_quarter_of_their_rear_ones() {
+        let chassis = Chassis::default_asset().expect("shipped chassis");
+        let pose = Pose::nominal(&chassis);
+        let loads = free_rolling_loads(&chassis, &pose);
+        let [fore, _, aft, _, rear, _] = loads;
+        assert!((0.2..0.35).contains(&(fore / aft)), "{loads:?}");
+        assert!(rear > fore && aft > rear, "{loads:?}");
+        // Moments of the whole machine about W balance its weight's.
+        let config = Kinematics::new(&chassis).configuration(&pose);
+        let moment: f64 = Tyre::ALL
+            .iter()
+            .map(|t| loads[t.index()] * config.wheel_centres[t.index()].x)
+            .sum();
+        let weight_moment = chassis.total_mass() * crate::GRAVITY_M_S2 * config.whole.cm_m[0];
+        assert!((moment - weight_moment).abs() < 1e-6 * weight_moment.abs().max(1.0));
+    }
+}

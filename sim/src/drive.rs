@@ -1,0 +1,337 @@
+//! The hydrostatic wheel drive of the actuator stage: one variable pump feeding the six wheel
+//! motors in parallel, stepped every physics step.
+//!
+//! Parallel motors share one pressure difference Δp, so each gives the same torque
+//! `T = D·Δp` (D the motor's displacement per radian) and every wheel finds its own speed: in an
+//! articulated turn the outer wheels roll faster than the inner ones, and on the straight no
+//! wheel is wound up against another. The chain, per step:
+//!
+//! 1. **Speed controller**: the pump's flow is set from the target machine speed v* and the
+//!    measured one v: `Q = 6·D/r · (v* + K·(v* − v))`, within the pump's largest flow. Braked,
+//!    the pump is at zero flow: the motors then act as pumps against it and the pressure stops
+//!    the machine.
+//! 2. **Pressure**: the lines' oil (volume V, bulk modulus β) takes the difference between the
+//!    pump's flow and what the motors swallow, less the motors' leakage:
+//!    `dΔp/dt = β/V · (Q − D·Σω − C·Δp)`, integrated once per step with the wheel speeds of the
+//!    last step; the relief valves hold `|Δp|` at or below the relief setting, which is the
+//!    motors' torque limit.
+//! 3. **Torque**: `T = D·Δp` on every wheel about its axle, the reaction on its carrier.
+//! 4. **Anti-spin valves**: a wheel that leaves the ground would otherwise take the whole pump
+//!    flow and spin up while the others stop pulling. Each motor's anti-spin valve throttles its
+//!    motor once the wheel turns faster than `(1 + slip) · v / r` (v the machine's speed): its
+//!    torque falls linearly to zero over a further `slip · v / r`, so a lifted wheel runs just
+//!    above the machine's speed and the others keep their torque.
+//!
+//! The leakage is also the drive's damping: the machine's inertia against the oil's stiffness
+//! is a spring-mass pair (about 3 Hz), damped only by what the oil loses.
+//!
+//! ```
+//! use sim::drive::{Drive, DriveSpec};
+//! let spec = DriveSpec::shipped(0.26);
+//! let mut drive = Drive::new(spec).expect("valid");
+//! // Standing still with the machine asked to move: the pump fills the lines, pressure rises.
+//! let t = drive.step(Some(1.0), 0.0, &[0.0; 6], 0.0025);
+//! assert!(t > 0.0);
+//! ```
+
+use serde::{Deserialize, Serialize};
+
+/// The fixed description of the drive.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DriveSpec {
+    /// The tyres' rolling radius, m.
+    pub wheel_radius_m: f64,
+    /// One motor's displacement per radian, m³/rad.
+    pub motor_displacement_m3_rad: f64,
+    /// The relief setting of the drive circuit, Pa (torque limit = displacement × this).
+    pub relief_pressure_pa: f64,
+    /// Oil volume of the lines and motors between pump and motors, m³.
+    pub line_volume_m3: f64,
+    /// Effective bulk modulus of the oil with its hoses, Pa.
+    pub bulk_modulus_pa: f64,
+    /// The motors' leakage, m³/s per Pa of pressure difference (all six together).
+    pub leakage_m3_s_pa: f64,
+    /// The pump's largest flow, m³/s.
+    pub max_pump_flow_m3_s: f64,
+    /// Gain of the speed controller, per unit speed error.
+    pub speed_gain: f64,
+    /// The anti-spin valves' slip allowance: a wheel faster than `(1 + slip)·v/r` is throttled.
+    pub anti_spin_slip: f64,
+}
+
+/// Below this machine speed the anti-spin valves act as if it were this fast, m/s: starting
+/// from rest, a wheel may turn before the machine moves.
+const ANTI_SPIN_MIN_SPEED_M_S: f64 = 0.2;
+
+/// Problems found by [`DriveSpec::validate`].
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("invalid drive: {}", .problems.join("; "))]
+pub struct DriveSpecError {
+    pub problems: Vec<String>,
+}
+
+impl DriveSpec {
+    /// The shipped chassis' drive (see its `[drive]` section), for a tyre of `wheel_radius_m`.
+    pub fn shipped(wheel_radius_m: f64) -> Self {
+        Self {
+            wheel_radius_m,
+            motor_displacement_m3_rad: 1000.0 / 35.0e6,
+            relief_pressure_pa: 35.0e6,
+            line_volume_m3: 2.0e-3,
+            bulk_modulus_pa: 1.0e9,
+            leakage_m3_s_pa: 4.0e-11,
+            max_pump_flow_m3_s: 200.0e-3 / 60.0,
+            speed_gain: 1.0,
+            anti_spin_slip: 0.3,
+        }
+    }
+
+    /// The drive of a chassis description.
+    pub fn from_chassis(chassis: &chassis_model::Chassis) -> Self {
+        let d = &chassis.description().drive;
+        Self {
+            wheel_radius_m: chassis.wheel_radius(),
+            motor_displacement_m3_rad: d.motor_displacement_cc_rev * 1e-6
+                / (2.0 * std::f64::consts::PI),
+            relief_pressure_pa: d.relief_pressure_pa,
+            line_volume_m3: d.line_volume_l / 1000.0,
+            bulk_modulus_pa: d.bulk_modulus_pa,
+            leakage_m3_s_pa: d.leakage_l_min_mpa / 1000.0 / 60.0 / 1.0e6,
+            max_pump_flow_m3_s: d.max_pump_flow_l_min / 1000.0 / 60.0,
+            speed_gain: d.speed_gain,
+            anti_spin_slip: d.anti_spin_slip,
+        }
+    }
+
+    /// The torque limit of each wheel, N·m.
+    pub fn max_torque_n_m(&self) -> f64 {
+        self.motor_displacement_m3_rad * self.relief_pressure_pa
+    }
+
+    pub fn validate(&self) -> Result<(), DriveSpecError> {
+        let mut problems = Vec::new();
+        for (name, v) in [
+            ("wheel_radius_m", self.wheel_radius_m),
+            ("motor_displacement_m3_rad", self.motor_displacement_m3_rad),
+            ("relief_pressure_pa", self.relief_pressure_pa),
+            ("line_volume_m3", self.line_volume_m3),
+            ("bulk_modulus_pa", self.bulk_modulus_pa),
+            ("max_pump_flow_m3_s", self.max_pump_flow_m3_s),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                problems.push(format!("{name} must be a positive number, got {v}"));
+            }
+        }
+        for (name, v) in [
+            ("leakage_m3_s_pa", self.leakage_m3_s_pa),
+            ("speed_gain", self.speed_gain),
+            ("anti_spin_slip", self.anti_spin_slip),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                problems.push(format!("{name} must be >= 0, got {v}"));
+            }
+        }
+        if problems.is_empty() {
+            Ok(())
+        } else {
+            Err(DriveSpecError { problems })
+        }
+    }
+}
+
+/// The drive's state.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct DriveState {
+    /// Pressure difference across the motors, Pa (positive drives forward).
+    pub pressure_pa: f64,
+    /// The pump's flow in the last step, m³/s.
+    pub pump_flow_m3_s: f64,
+    /// The relief valve was open in the last step.
+    pub at_relief: bool,
+}
+
+/// The drive: its spec and its state.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Drive {
+    spec: DriveSpec,
+    state: DriveState,
+}
+
+impl Drive {
+    pub fn new(spec: DriveSpec) -> Result<Self, DriveSpecError> {
+        spec.validate()?;
+        Ok(Self {
+            spec,
+            state: DriveState::default(),
+        })
+    }
+
+    pub fn spec(&self) -> &DriveSpec {
+        &self.spec
+    }
+
+    pub fn state(&self) -> &DriveState {
+        &self.state
+    }
+
+    /// One step: the pump set for `target_speed_m_s` (`None`: braked, zero flow) against the
+    /// measured machine speed, the pressure moved by the flows, the torque on each wheel (N·m,
+    /// positive forward, in tyre order) returned. `wheel_rad_s` are the spins of the last step,
+    /// forward positive.
+    pub fn step(
+        &mut self,
+        target_speed_m_s: Option<f64>,
+        speed_m_s: f64,
+        wheel_rad_s: &[f64; 6],
+        dt_s: f64,
+    ) -> [f64; 6] {
+        let s = &self.spec;
+        let per_speed = 6.0 * s.motor_displacement_m3_rad / s.wheel_radius_m;
+        let pump = match target_speed_m_s {
+            Some(v) => per_speed * (v + s.speed_gain * (v - speed_m_s)),
+            None => 0.0,
+        };
+        let pump = pump.clamp(-s.max_pump_flow_m3_s, s.max_pump_flow_m3_s);
+        let motors: f64 = s.motor_displacement_m3_rad * wheel_rad_s.iter().sum::<f64>();
+        // The leakage term implicitly, so a large leakage cannot flip the pressure's sign.
+        let c = s.bulk_modulus_pa / s.line_volume_m3 * dt_s;
+        let p = (self.state.pressure_pa + c * (pump - motors)) / (1.0 + c * s.leakage_m3_s_pa);
+        let p = if p.is_finite() { p } else { 0.0 };
+        let relief = s.relief_pressure_pa;
+        self.state = DriveState {
+            pressure_pa: p.clamp(-relief, relief),
+            pump_flow_m3_s: pump,
+            at_relief: p.abs() >= relief,
+        };
+        let torque = self.torque_n_m();
+        let free = (1.0 + s.anti_spin_slip) * speed_m_s.abs().max(ANTI_SPIN_MIN_SPEED_M_S)
+            / s.wheel_radius_m;
+        let band = s.anti_spin_slip * speed_m_s.abs().max(ANTI_SPIN_MIN_SPEED_M_S)
+            / s.wheel_radius_m;
+        wheel_rad_s.map(|w| {
+            // Throttled only while the torque drives the wheel the way it already overspeeds.
+            let over = (w * torque.signum()).max(0.0) - free;
+            if over > 0.0 && band > 0.0 {
+                torque * (1.0 - over / band).max(0.0)
+            } else {
+                torque
+            }
+        })
+    }
+
+    /// The motors' torque before the anti-spin valves, N·m.
+    pub fn torque_n_m(&self) -> f64 {
+        self.spec.motor_displacement_m3_rad * self.state.pressure_pa
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const DT: f64 = 0.0025;
+
+    fn drive() -> Drive {
+        Drive::new(DriveSpec::shipped(0.26)).expect("valid")
+    }
+
+    /// A machine of inertia `j` per wheel (kg·m², the machine's mass reflected to its six
+    /// axles) rolling without slip: every wheel at the machine's speed.
+    fn roll(d: &mut Drive, target: Option<f64>, v0: f64, seconds: f64, j: f64) -> f64 {
+        let r = d.spec().wheel_radius_m;
+        let mut v = v0;
+        for _ in 0..(seconds / DT).round() as usize {
+            let t = d.step(target, v, &[v / r; 6], DT);
+            v += t[0] / j * r * DT;
+        }
+        v
+    }
+
+    #[test]
+    fn the_shipped_motors_give_the_assumed_torque_at_the_relief_setting() {
+        let s = DriveSpec::shipped(0.26);
+        assert!((s.max_torque_n_m() - 1000.0).abs() < 1e-6, "{}", s.max_torque_n_m());
+        let chassis = chassis_model::Chassis::default_asset().expect("shipped chassis");
+        let c = DriveSpec::from_chassis(&chassis);
+        assert!((c.max_torque_n_m() - 1000.0).abs() < 1.0, "{}", c.max_torque_n_m());
+        assert_eq!(c.validate(), Ok(()));
+    }
+
+    /// The pump's flow sets the machine's speed: from rest it reaches the target and stays
+    /// there, the pressure then only what the leakage costs.
+    #[test]
+    fn the_speed_controller_brings_the_machine_to_its_target_speed() {
+        let mut d = drive();
+        // 960 kg on six 0.26 m wheels: 10.8 kg·m² per axle.
+        let j = 960.0 * 0.26 * 0.26 / 6.0;
+        let v = roll(&mut d, Some(2.0), 0.0, 10.0, j);
+        assert!((v - 2.0).abs() < 0.02, "{v} m/s");
+        assert!(d.state().pressure_pa.abs() < 1.0e5, "{} Pa", d.state().pressure_pa);
+    }
+
+    /// Braked, the pump stops: the motors pump against it and the relief valve holds the
+    /// pressure at its setting, so the machine stops with each wheel's full torque and no more.
+    #[test]
+    fn braking_stops_the_machine_at_the_torque_limit() {
+        let mut d = drive();
+        let j = 960.0 * 0.26 * 0.26 / 6.0;
+        let r = d.spec().wheel_radius_m;
+        let mut v = 6.0;
+        let mut peak = 0.0_f64;
+        for _ in 0..(3.0 / DT) as usize {
+            let t = d.step(None, v, &[v / r; 6], DT);
+            peak = peak.max(t[0].abs());
+            v += t[0] / j * r * DT;
+        }
+        assert!(v.abs() < 0.05, "{v} m/s after 3 s");
+        assert!((peak - d.spec().max_torque_n_m()).abs() < 1e-6, "{peak} N·m");
+    }
+
+    /// The wheels share one pressure: with one wheel turning faster (an outer wheel in a turn)
+    /// each still gets the same torque.
+    #[test]
+    fn parallel_motors_give_every_wheel_the_same_torque() {
+        let mut d = drive();
+        let mut spins = [7.7; 6];
+        spins[1] = 8.8;
+        spins[4] = 6.9;
+        let mut t = [0.0; 6];
+        for _ in 0..20 {
+            t = d.step(Some(2.0), 1.9, &spins, DT);
+        }
+        assert!(t[0] > 0.0);
+        assert!(t.iter().all(|x| *x == t[0]), "{t:?}");
+    }
+
+    /// A lifted wheel that spins past the machine's speed is throttled by its anti-spin valve;
+    /// the others keep their torque.
+    #[test]
+    fn a_spinning_wheel_loses_its_torque_the_others_keep_theirs() {
+        let mut d = drive();
+        let v = 2.0;
+        let r = d.spec().wheel_radius_m;
+        let mut spins = [v / r; 6];
+        spins[0] = 2.0 * v / r;
+        let mut t = [0.0; 6];
+        for _ in 0..20 {
+            t = d.step(Some(2.5), v, &spins, DT);
+        }
+        assert_eq!(t[0], 0.0, "{t:?}");
+        assert!(t[1] > 0.0 && t[1..].iter().all(|x| *x == t[1]), "{t:?}");
+        // Just past the slip allowance it is throttled, not cut.
+        spins[0] = (1.0 + 1.5 * d.spec().anti_spin_slip) * v / r;
+        let t = d.step(Some(2.5), v, &spins, DT);
+        assert!(t[0] > 0.0 && t[0] < t[1], "{t:?}");
+    }
+
+    #[test]
+    fn invalid_specs_name_every_problem() {
+        let mut s = DriveSpec::shipped(0.26);
+        s.line_volume_m3 = 0.0;
+        s.leakage_m3_s_pa = -1.0;
+        let err = s.validate().expect_err("invalid");
+        assert_eq!(err.problems.len(), 2, "{err}");
+        assert!(Drive::new(s).is_err());
+    }
+}
