@@ -8,7 +8,7 @@ use super::world::World;
 use super::{Model, State};
 use crate::scenario::{Manoeuvre, Scenario};
 use crate::vehicle::{ContactModel, actuate, convert, sense};
-use crate::vehicle::actuate::HingeSpring;
+use crate::vehicle::actuate::{Brake, HingeSpring};
 use chassis_model::{CylinderId, Tyre};
 use controllers::Command;
 use nalgebra::{UnitQuaternion, Vector3};
@@ -113,9 +113,9 @@ impl World<'_> {
     }
 
     /// The wheels: the drive's pump set for `target_speed_m_s`, or with `None` at zero flow and
-    /// the parking brakes on. A braked wheel that still turns is slowed by the drive (its motor
-    /// pumping against the closed pump); once it has stopped its parking brake holds it at the
-    /// spin angle where it stopped.
+    /// the brakes on. A braked wheel that still turns is stopped by its brake's friction (and
+    /// its motor pumping against the closed pump); once it has stopped the brake holds it at
+    /// the spin angle where it stopped.
     pub fn drive_wheels(&mut self, model: &ContactModel, target_speed_m_s: Option<f64>, dt: f64) {
         let spins =
             Tyre::ALL.map(|t| sense::wheel_spin_rate_rad_s(&self.physics, &self.vehicle, t));
@@ -125,17 +125,17 @@ impl World<'_> {
         actuate::set_wheel_torques(&mut self.physics, &self.vehicle, &torques);
         for t in Tyre::ALL {
             let i = t.index();
-            let before = self.brake_hold_rad[i];
-            self.brake_hold_rad[i] = match target_speed_m_s {
-                Some(_) => None,
-                None => before.or_else(|| {
-                    (spins[i].abs() < BRAKE_STOPPED_RAD_S)
-                        .then(|| sense::wheel_spin_rad(&self.physics, &self.vehicle, t))
-                }),
+            let before = self.brakes[i];
+            self.brakes[i] = match (target_speed_m_s, before) {
+                (Some(_), _) => Brake::Released,
+                (None, Brake::Holding(at)) => Brake::Holding(at),
+                (None, _) if spins[i].abs() < BRAKE_STOPPED_RAD_S => {
+                    Brake::Holding(sense::wheel_spin_rad(&self.physics, &self.vehicle, t))
+                }
+                (None, _) => Brake::Stopping,
             };
-            if self.brake_hold_rad[i] != before {
-                let hold = self.brake_hold_rad[i];
-                actuate::set_brake(&mut self.physics, &self.vehicle, model, t, hold);
+            if self.brakes[i] != before {
+                actuate::set_brake(&mut self.physics, &self.vehicle, model, t, self.brakes[i]);
             }
         }
     }

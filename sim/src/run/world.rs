@@ -8,6 +8,7 @@ use crate::drive::{Drive, DriveSpec};
 use crate::hydraulics::{Cylinder, CylinderSpec};
 use crate::scenario::Scenario;
 use crate::terrain::{Terrain, insert_ground};
+use crate::vehicle::actuate::Brake;
 use crate::vehicle::{ContactModel, Vehicle, actuate, build_vehicle, convert, sense};
 use chassis_model::{BodyId, Chassis, CylinderId, Kinematics, Pose, Tyre};
 use nalgebra::{Isometry3, Translation3, Vector3};
@@ -32,9 +33,8 @@ pub struct World<'a> {
     /// Those accelerations through the scenario's low-pass filter (`rollover.accel_filter_hz`).
     pub cm_accel: [Vector3<f64>; 3],
     pub(super) accel_filter_hz: f64,
-    /// While the parking brakes are on, the spin angle each wheel is held at (where it
-    /// stopped); `None` while it is driven or still being stopped.
-    pub(super) brake_hold_rad: [Option<f64>; 6],
+    /// Each wheel's brake, in tyre order.
+    pub(super) brakes: [Brake; 6],
 }
 
 impl<'a> World<'a> {
@@ -72,9 +72,9 @@ impl<'a> World<'a> {
             })
             .collect::<Result<Vec<_>, _>>()?;
         let drive = Drive::new(DriveSpec::from_chassis(chassis)).map_err(RunError::Drive)?;
-        // The machine is assembled with its parking brakes on, at spin angle zero.
+        // The machine is assembled with its brakes holding, at spin angle zero.
         for t in Tyre::ALL {
-            actuate::set_brake(&mut physics, &vehicle, model, t, Some(0.0));
+            actuate::set_brake(&mut physics, &vehicle, model, t, Brake::Holding(0.0));
         }
         let groups = groups(&physics, &vehicle);
         Ok(Self {
@@ -87,7 +87,7 @@ impl<'a> World<'a> {
             groups,
             cm_accel: [Vector3::zeros(); 3],
             accel_filter_hz: scenario.rollover.accel_filter_hz,
-            brake_hold_rad: [Some(0.0); 6],
+            brakes: [Brake::Holding(0.0); 6],
         })
     }
 
@@ -201,9 +201,13 @@ mod tests {
         };
         run(&mut w, 0.5, None);
         let braked_at = run(&mut w, 1.5, Some(1.0));
-        assert!(w.brake_hold_rad.iter().all(Option::is_none));
+        assert!(w.brakes.iter().all(|b| *b == Brake::Released));
         let stopped = run(&mut w, 1.0, None);
-        assert!(w.brake_hold_rad.iter().all(Option::is_some));
+        assert!(
+            w.brakes.iter().all(|b| matches!(b, Brake::Holding(_))),
+            "{:?}",
+            w.brakes
+        );
         let later = run(&mut w, 1.0, None);
         assert!(
             stopped > braked_at,

@@ -99,29 +99,43 @@ pub fn set_wheel_torques(world: &mut PhysicsWorld, vehicle: &Vehicle, torque_n_m
     }
 }
 
-/// A wheel's parking brake: holding its spin at `hold_rad`, or (`None`) released.
+/// What a wheel's brake does.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Brake {
+    Released,
+    /// Stopping the wheel: a friction torque against its spin, up to the brake's capacity.
+    Stopping,
+    /// Holding the wheel at this spin angle (rad, as [`super::sense::wheel_spin_rad`] reads
+    /// it) with a stiff spring, up to the brake's capacity.
+    Holding(f64),
+}
+
+/// A wheel's spring-applied brake: released, stopping the wheel or holding it where it stopped.
 pub fn set_brake(
     world: &mut PhysicsWorld,
     vehicle: &Vehicle,
     model: &ContactModel,
     tyre: Tyre,
-    hold_rad: Option<f64>,
+    brake: Brake,
 ) {
     if let Some(j) = world.impulse_joints.get_mut(vehicle.wheels[tyre.index()], true) {
-        match hold_rad {
-            Some(hold) => {
-                j.data.set_motor_model(JointAxis::AngY, MotorModel::ForceBased);
-                j.data.set_motor(
-                    JointAxis::AngY,
-                    hold as f32,
-                    0.0,
-                    model.brake_stiffness_n_m_rad,
-                    model.brake_damping_n_m_s_rad,
-                );
-                j.data
-                    .set_motor_max_force(JointAxis::AngY, model.brake_max_torque_n_m);
+        let (target, stiffness, damping) = match brake {
+            Brake::Released => {
+                j.data.motor_axes.remove(JointAxesMask::ANG_Y);
+                return;
             }
-            None => j.data.motor_axes.remove(JointAxesMask::ANG_Y),
-        }
+            // A stiff speed servo to zero: the friction torque needed, up to the capacity.
+            Brake::Stopping => (0.0, 0.0, model.brake_stopping_damping_n_m_s_rad),
+            Brake::Holding(hold) => (
+                hold,
+                model.brake_stiffness_n_m_rad,
+                model.brake_damping_n_m_s_rad,
+            ),
+        };
+        j.data.set_motor_model(JointAxis::AngY, MotorModel::ForceBased);
+        j.data
+            .set_motor(JointAxis::AngY, target as f32, 0.0, stiffness, damping);
+        j.data
+            .set_motor_max_force(JointAxis::AngY, model.brake_max_torque_n_m);
     }
 }

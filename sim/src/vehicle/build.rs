@@ -21,6 +21,8 @@ pub struct ContactModel {
     /// went on, N·m/rad and N·m·s/rad, up to the brake's torque.
     pub brake_stiffness_n_m_rad: f32,
     pub brake_damping_n_m_s_rad: f32,
+    /// Stopping a turning wheel: a speed servo to zero, N·m·s/rad, up to the same torque.
+    pub brake_stopping_damping_n_m_s_rad: f32,
     pub brake_max_torque_n_m: f32,
     /// Tyre radial stiffness and damping, and the travel before the rim bottoms out.
     pub tyre_stiffness_n_m: f32,
@@ -36,6 +38,7 @@ impl ContactModel {
             steering_damping_n_m_s_rad: 2.0e5,
             brake_stiffness_n_m_rad: 1.0e6,
             brake_damping_n_m_s_rad: 1.0e2,
+            brake_stopping_damping_n_m_s_rad: 1.0e6,
             brake_max_torque_n_m: w.brake_torque_n_m as f32,
             tyre_stiffness_n_m: w.radial_stiffness_n_m as f32,
             tyre_damping_n_s_m: w.radial_damping_n_s_m as f32,

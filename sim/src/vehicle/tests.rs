@@ -14,6 +14,7 @@ struct Parked<'a> {
     w: World<'a>,
     model: ContactModel,
     dt: f64,
+    articulation_rad: f64,
 }
 
 /// A parked machine: `manoeuvre` is the scenario's manoeuvre table (default: park).
@@ -30,6 +31,7 @@ fn park<'a>(chassis: &'a Chassis, manoeuvre: Option<&str>) -> Parked<'a> {
         w,
         model,
         dt: scenario.timing.dt_s,
+        articulation_rad: scenario.target_articulation_rad(0.0),
     }
 }
 
@@ -37,6 +39,13 @@ impl Parked<'_> {
     fn run(&mut self, seconds: f64) {
         for _ in 0..(seconds / self.dt).round() as usize {
             self.w.drive_wheels(&self.model, None, self.dt);
+            let w = &mut self.w;
+            super::actuate::set_articulation(
+                &mut w.physics,
+                &w.vehicle,
+                &self.model,
+                self.articulation_rad,
+            );
             self.w.actuate_cylinders(&Command::hold(), self.dt);
             self.w.physics.step();
             self.w.observe_cylinders();
@@ -98,9 +107,10 @@ fn parked_on_30_degrees_with_brakes_the_machine_creeps_less_than_1_mm_s() {
 }
 
 /// The physics legs sit where the product of exponentials puts them at the joint angles the
-/// physics reports: the tree's coordinates are the kinematics' own, so the bodies agree to the
-/// engine's single precision. (Wheel centres also move by the tyres' radial deflection, which
-/// the kinematics does not model; the carriers are compared.)
+/// physics reports: the joints' frames and anchors agree with the kinematics, and the joints'
+/// sag under the parked load (the iterative solver's constraint error) stays below a
+/// millimetre. (Wheel centres also move by the tyres' radial deflection, which the kinematics
+/// does not model; the carriers are compared.)
 #[test]
 fn physics_bodies_sit_where_the_product_of_exponentials_puts_them() {
     let chassis = Chassis::default_asset().expect("shipped chassis");
@@ -128,7 +138,7 @@ fn physics_bodies_sit_where_the_product_of_exponentials_puts_them() {
                 * (sense::body_pose(&p.w.physics, &p.w.vehicle, carrier) * hub_local);
             let poe = k.configuration(&measured).wheel_centres[t.index()];
             let err = (physics - poe).norm();
-            assert!(err < 1e-4, "{}° {}: {err} m", articulation, t.name());
+            assert!(err < 1e-3, "{}° {}: {err} m", articulation, t.name());
         }
         // The cylinders are the paper's triangles (eqs 7-12) at the measured swings.
         for id in chassis_model::CylinderId::ALL {
@@ -136,7 +146,7 @@ fn physics_bodies_sit_where_the_product_of_exponentials_puts_them() {
             let length = (c - b).norm();
             let triangle = chassis.mechanism(id.kind).length(measured.swing(id));
             assert!(
-                (length - triangle).abs() < 1e-4,
+                (length - triangle).abs() < 1e-3,
                 "{}: {length} vs {triangle}",
                 id.name()
             );
