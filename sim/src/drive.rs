@@ -16,11 +16,13 @@
 //!    last step; the relief valves hold `|Δp|` at or below the relief setting, which is the
 //!    motors' torque limit.
 //! 3. **Torque**: `T = D·Δp` on every wheel about its axle, the reaction on its carrier.
-//! 4. **Anti-spin valves**: a wheel that leaves the ground would otherwise take the whole pump
-//!    flow and spin up while the others stop pulling. Each motor's anti-spin valve throttles its
-//!    motor once the wheel turns faster than `(1 + slip) · v / r` (v the machine's speed): its
-//!    torque falls linearly to zero over a further `slip · v / r`, so a lifted wheel runs just
-//!    above the machine's speed and the others keep their torque.
+//! 4. **Anti-spin valves** (flow dividers): a wheel that leaves the ground would otherwise take
+//!    the whole pump flow and spin up while the others stop pulling, or, braking, stop and let
+//!    the others roll on. Each motor's valve throttles its motor once its wheel leaves the
+//!    machine's speed `v / r` by more than `slip · v / r` in the direction its torque drives it
+//!    (faster while driving, slower while braking): its torque falls linearly to zero over a
+//!    further `slip · v / r`, so a lifted wheel turns with the machine and the others keep
+//!    their torque.
 //!
 //! The leakage is also the drive's damping: the machine's inertia against the oil's stiffness
 //! is a spring-mass pair (about 3 Hz), damped only by what the oil loses.
@@ -205,13 +207,15 @@ impl Drive {
             at_relief: p.abs() >= relief,
         };
         let torque = self.torque_n_m();
-        let free = (1.0 + s.anti_spin_slip) * speed_m_s.abs().max(ANTI_SPIN_MIN_SPEED_M_S)
-            / s.wheel_radius_m;
-        let band = s.anti_spin_slip * speed_m_s.abs().max(ANTI_SPIN_MIN_SPEED_M_S)
-            / s.wheel_radius_m;
+        let reference = speed_m_s.abs().max(ANTI_SPIN_MIN_SPEED_M_S) / s.wheel_radius_m;
+        let band = s.anti_spin_slip * reference;
+        let rolling = speed_m_s / s.wheel_radius_m;
         wheel_rad_s.map(|w| {
-            // Throttled only while the torque drives the wheel the way it already overspeeds.
-            let over = (w * torque.signum()).max(0.0) - free;
+            // How far the wheel has left the machine's speed in the direction this torque
+            // drives it: past the slip allowance the valve throttles the motor, to nothing one
+            // more allowance further on.
+            let ahead = (w - rolling) * torque.signum();
+            let over = ahead - band;
             if over > 0.0 && band > 0.0 {
                 torque * (1.0 - over / band).max(0.0)
             } else {

@@ -73,6 +73,7 @@ pub struct Summary {
     pub min_index_rear_time_s: Option<f64>,
     pub min_index_polygon: Option<f64>,
     pub min_index_polygon_time_s: Option<f64>,
+    /// Largest |LTR| (whole machine or either group) before any rollover.
     pub max_abs_ltr: Option<f64>,
     pub first_liftoff_s: Option<f64>,
     pub first_liftoff_tyre: Option<u8>,
@@ -81,8 +82,10 @@ pub struct Summary {
     pub rollover_time_s: Option<f64>,
     /// `roll_limit:front_frame`, `roll_limit:rear_frame` or `body_contact:<body>`.
     pub rollover_cause: Option<String>,
-    /// Largest |force| of any cylinder.
+    /// Largest |force| of any cylinder before any rollover.
     pub max_cylinder_force_n: Option<f64>,
+    /// Largest |articulation| (the waist's steering angle) before any rollover, degrees.
+    pub max_abs_articulation_deg: Option<f64>,
     pub saturation_counts: SaturationCounts,
     /// Logged steps observed.
     pub steps: u64,
@@ -122,6 +125,7 @@ macro_rules! with_numeric_figures {
             first_liftoff_tyre,
             rollover_time_s,
             max_cylinder_force_n,
+            max_abs_articulation_deg,
             wheel_unloaded_fraction,
             tilt_liftoff_deg,
             tilt_tip_deg,
@@ -187,6 +191,7 @@ impl Summary {
             rollover_time_s: None,
             rollover_cause: None,
             max_cylinder_force_n: None,
+            max_abs_articulation_deg: None,
             saturation_counts: SaturationCounts::default(),
             steps: 0,
             wheel_unloaded_fraction: None,
@@ -210,8 +215,9 @@ impl Summary {
         rollover: Option<&RolloverEvent>,
     ) {
         let t = m.time_s;
-        // The index minima stop at the rollover: past it the machine lies on its side and the
-        // index (tan of a tip angle beyond 90°) no longer describes its stability. Before it,
+        // The extremes stop at the rollover: past it the machine lies on its side, the index (tan
+        // of a tip angle beyond 90°) no longer describes its stability and the tumbling's loads
+        // are no cylinder's or tyre's working loads. Before it, for the index minima,
         // a sample counts only where the index measures tipping about its axis (the CM above
         // it): a machine lifted off the downhill edge and tipping uphill otherwise reports the
         // singularity of d/h as h crosses zero (indices of −90 to −3900 were seen).
@@ -243,9 +249,16 @@ impl Summary {
                     track_min(e.index, t, min, at);
                 }
             }
-        }
-        for ltr in [m.ltr, m.ltr_front, m.ltr_rear].into_iter().flatten() {
-            track_max(ltr.abs(), &mut self.max_abs_ltr);
+            track_max(
+                m.articulation_rad.to_degrees().abs(),
+                &mut self.max_abs_articulation_deg,
+            );
+            for ltr in [m.ltr, m.ltr_front, m.ltr_rear].into_iter().flatten() {
+                track_max(ltr.abs(), &mut self.max_abs_ltr);
+            }
+            for c in &m.cylinders {
+                track_max(c.force_n.abs(), &mut self.max_cylinder_force_n);
+            }
         }
         for e in liftoffs {
             // Events come in step order, but an earlier onset may be confirmed later.
@@ -261,7 +274,6 @@ impl Summary {
             self.rollover_cause = Some(r.cause.code());
         }
         for (id, c) in CylinderId::ALL.into_iter().zip(&m.cylinders) {
-            track_max(c.force_n.abs(), &mut self.max_cylinder_force_n);
             let count = self.saturation_counts.get_mut(id);
             count.force += u64::from(c.saturation.force);
             count.speed += u64::from(c.saturation.speed);

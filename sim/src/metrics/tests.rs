@@ -175,6 +175,10 @@ fn rollover_and_liftoff_through_the_state() {
         // 45° between the steps at 1.44 and 1.45 s.
         let roll = (100.0 * (t - 1.0) + 0.5).max(0.0).to_radians();
         s.front_frame.world_from_frame *= UnitQuaternion::from_axis_angle(&Vector3::x_axis(), roll);
+        // The tumbling after the rollover loads a cylinder far beyond its working load and
+        // throws the waist against its stops: no maximum may come from there.
+        s.cylinders[2].force_n = if t > 1.45 { 9.0e4 } else { 1.0e4 + t };
+        s.articulation_rad = if t > 1.45 { 0.6 } else { 0.1 * t };
         let report = state.step(&c, &s);
         liftoffs.extend(report.liftoffs);
         if let Some(r) = report.rollover {
@@ -193,6 +197,10 @@ fn rollover_and_liftoff_through_the_state() {
     assert_eq!(summary.rollover_time_s, Some(r.time_s));
     assert_eq!(summary.steps, 200);
     assert_eq!(summary.wheel_unloaded_fraction, Some(0.75));
+    // Every extreme stops at the step the rollover was detected on.
+    assert_eq!(summary.max_cylinder_force_n, Some(1.0e4 + 1.45));
+    let art = summary.max_abs_articulation_deg.expect("articulation");
+    assert!((art - 0.145_f64.to_degrees()).abs() < 1e-9, "{art}");
     state.reset(&c);
     assert_eq!(state.summary().steps, 0);
     assert!(state.rollover().is_none());

@@ -7,11 +7,13 @@ use crate::record::{RecordError, TimeseriesWriter};
 use controllers::Controller;
 use std::path::Path;
 
-/// The time series' columns after the metrics: the targets, then the controller's signals.
-const TARGET_COLUMNS: [&str; 3] = [
+/// The time series' columns after the metrics: the targets, the drive's pressure, then the
+/// controller's signals.
+const TARGET_COLUMNS: [&str; 4] = [
     "target_speed_m_s",
     "target_articulation_deg",
     "table_tilt_deg",
+    "drive_pressure_mpa",
 ];
 
 /// Create the time series with the targets' and `controller`'s columns.
@@ -43,6 +45,7 @@ pub(super) fn tick(
         targets.speed_m_s,
         targets.articulation_rad.to_degrees(),
         targets.tilt_rad.to_degrees(),
+        s.world.drive.state().pressure_pa * 1e-6,
     ];
     extra.extend(s.controller.signal_values());
     s.log.write(&outcome.metrics, &extra)?;

@@ -121,18 +121,23 @@ pub use controllers::ControllerConfig;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Timing {
-    /// Physics step, s. Default 1/400 s: finer than the 1/240 s at which ball tyres were seen to
-    /// roll cleanly, and unlike 1/240 it divides the 10 ms control and log periods (4 steps each).
+    /// Physics step, s. Default 1/400 s: it divides the 10 ms control and log periods (4 steps
+    /// each), and halving it moves the validation answers by less than the convergence
+    /// criterion (docs/performance.md).
     pub dt_s: f64,
     /// The engine's solver iterations per step, which are substeps in rapier (TGS-soft).
+    /// Default 1: the cost of a step is almost all per substep, and more sweeps within one
+    /// substep buy the same accuracy for less (docs/performance.md).
     pub solver_iterations: u32,
-    /// Projected Gauss-Seidel sweeps over the constraints in each substep.
+    /// Projected Gauss-Seidel sweeps over the constraints in each substep. Default 4: with 2 the
+    /// tilt table tips 0.1° and the steady circle lifts 1.6 % early at the default step.
     pub pgs_iterations: u32,
     /// Controller period, s; a whole number of physics steps.
     pub control_period_s: f64,
     /// Time before t = 0 in which the machine, placed a millimetre above the ground, lands and
-    /// settles on its tyres with the brakes on and every cylinder holding. Nothing is logged,
-    /// the controller is not called and no event counts; the scenario's clock starts after it.
+    /// settles on its tyres as its manoeuvre starts (on its brakes, or held by the drive at zero
+    /// speed) with every cylinder holding. Nothing is logged, the controller is not called and no
+    /// event counts; the scenario's clock starts after it.
     pub settle_s: f64,
 }
 
@@ -140,8 +145,8 @@ impl Default for Timing {
     fn default() -> Self {
         Self {
             dt_s: 0.0025,
-            solver_iterations: 4,
-            pgs_iterations: 2,
+            solver_iterations: 1,
+            pgs_iterations: 4,
             control_period_s: 0.01,
             // The landing's tyre bounce dies out in about 0.3 s (ζ ≈ 0.3 at 16 Hz).
             settle_s: 0.5,
