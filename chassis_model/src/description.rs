@@ -213,8 +213,10 @@ pub struct Drive {
     pub leakage_l_min_mpa: f64,
     /// The pump's largest flow, L/min.
     pub max_pump_flow_l_min: f64,
-    /// Gain of the speed controller on the pump's flow, per unit speed error.
+    /// Proportional gain of the speed controller on the pump's flow, per unit speed error.
     pub speed_gain: f64,
+    /// Its integral gain, 1/s.
+    pub speed_integral_per_s: f64,
     /// Slip allowance of each motor's anti-spin valve (0.3: throttled 30 % above the machine's
     /// speed).
     pub anti_spin_slip: f64,

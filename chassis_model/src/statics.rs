@@ -23,20 +23,53 @@
 use crate::kinematics::{BodyId, Kinematics, Pose};
 use crate::model::{Chassis, FrameId, Tyre, WheelMount};
 
-/// Each tyre's vertical load, N, in tyre order, for the machine at `pose` on level ground with
-/// its waist straight (the pose's swings mirrored left to right are assumed: the left side's
-/// are used for the moments).
+/// One group's mass and its CM's distance along the machine's heading, kg and m.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GroupAt {
+    pub mass_kg: f64,
+    pub cm_m: f64,
+}
+
+/// Each tyre's vertical load, N, in tyre order: the rear and front groups at their CMs, the
+/// waist at `waist_m` and each tyre's contact at `tyre_m` (tyre order), every distance along
+/// the machine's heading on level ground, the machine symmetric about its centre plane (each
+/// pair's mean distance is used).
+pub fn free_rolling_loads_at(
+    rear: GroupAt,
+    front: GroupAt,
+    waist_m: f64,
+    tyre_m: &[f64; 6],
+) -> [f64; 6] {
+    let g = crate::GRAVITY_M_S2;
+    let at = |mount: WheelMount| {
+        let xs: Vec<f64> = Tyre::ALL
+            .iter()
+            .filter(|t| t.mount == mount)
+            .map(|t| tyre_m[t.index()] - waist_m)
+            .collect();
+        xs.iter().sum::<f64>() / xs.len() as f64
+    };
+    let (rear_cm, front_cm) = (rear.cm_m - waist_m, front.cm_m - waist_m);
+    // Rear group: two tyres and the waist; moments about W give the tyres' share.
+    let x_r = at(WheelMount::RearLeg);
+    let rear_each = g * rear.mass_kg * rear_cm / (2.0 * x_r);
+    let at_waist = g * rear.mass_kg - 2.0 * rear_each;
+    // Front group: forward and rear bogie tyres, the rear group's load at W.
+    let (x_f, x_a) = (at(WheelMount::BogieFront), at(WheelMount::BogieRear));
+    let carried = g * front.mass_kg + at_waist;
+    let front_each = (g * front.mass_kg * front_cm - carried * x_a) / (2.0 * (x_f - x_a));
+    let aft_each = 0.5 * carried - front_each;
+    Tyre::ALL.map(|t| match t.mount {
+        WheelMount::RearLeg => rear_each,
+        WheelMount::BogieFront => front_each,
+        WheelMount::BogieRear => aft_each,
+    })
+}
+
+/// [`free_rolling_loads_at`] for the machine at `pose` as the kinematics places it, level.
 pub fn free_rolling_loads(chassis: &Chassis, pose: &Pose) -> [f64; 6] {
     let k = Kinematics::new(chassis);
     let config = k.configuration(pose);
-    let g = crate::GRAVITY_M_S2;
-    // The moment arms are fore-aft distances from W in the rear frame (level ground).
-    let x_of = |mount: WheelMount| {
-        Tyre::ALL
-            .iter()
-            .find(|t| t.mount == mount)
-            .map_or(0.0, |t| config.wheel_centres[t.index()].x)
-    };
     let group = |frame: FrameId| {
         let (mut m, mut mx) = (0.0, 0.0);
         for id in BodyId::all() {
@@ -46,23 +79,17 @@ pub fn free_rolling_loads(chassis: &Chassis, pose: &Pose) -> [f64; 6] {
                 mx += mass * (config.body(id) * local).x;
             }
         }
-        (m, mx)
+        GroupAt {
+            mass_kg: m,
+            cm_m: mx / m,
+        }
     };
-    let (rear_mass, rear_moment) = group(FrameId::Rear);
-    let (front_mass, front_moment) = group(FrameId::Front);
-    // Rear group: two tyres at x_r and the waist at 0; moments about W.
-    let x_r = x_of(WheelMount::RearLeg);
-    let rear_each = g * rear_moment / (2.0 * x_r);
-    let at_waist = g * rear_mass - 2.0 * rear_each;
-    // Front group: forward tyres at x_f, rear tyres at x_a, the rear group's load at W.
-    let (x_f, x_a) = (x_of(WheelMount::BogieFront), x_of(WheelMount::BogieRear));
-    let front_each = (g * front_moment - (g * front_mass + at_waist) * x_a) / (2.0 * (x_f - x_a));
-    let aft_each = 0.5 * (g * front_mass + at_waist) - front_each;
-    Tyre::ALL.map(|t| match t.mount {
-        WheelMount::RearLeg => rear_each,
-        WheelMount::BogieFront => front_each,
-        WheelMount::BogieRear => aft_each,
-    })
+    free_rolling_loads_at(
+        group(FrameId::Rear),
+        group(FrameId::Front),
+        0.0,
+        &config.wheel_centres.map(|c| c.x),
+    )
 }
 
 #[cfg(test)]

@@ -7,9 +7,8 @@
 //! wheel is wound up against another. The chain, per step:
 //!
 //! 1. **Speed controller**: the pump's flow is set from the target machine speed v* and the
-//!    measured one v: `Q = 6·D/r · (v* + K·(v* − v))`, within the pump's largest flow. Braked,
-//!    the pump is at zero flow: the motors then act as pumps against it and the pressure stops
-//!    the machine.
+//!    measured one v: `Q = 6·D/r · (v* + K·(v* − v) + K_i·∫(v* − v)dt)`, within the pump's
+//!    largest flow. Braked, the pump is at zero flow: the motors then act as pumps against it.
 //! 2. **Pressure**: the lines' oil (volume V, bulk modulus β) takes the difference between the
 //!    pump's flow and what the motors swallow, less the motors' leakage:
 //!    `dΔp/dt = β/V · (Q − D·Σω − C·Δp)`, integrated once per step with the wheel speeds of the
@@ -56,8 +55,12 @@ pub struct DriveSpec {
     pub leakage_m3_s_pa: f64,
     /// The pump's largest flow, m³/s.
     pub max_pump_flow_m3_s: f64,
-    /// Gain of the speed controller, per unit speed error.
+    /// Proportional gain of the speed controller, per unit speed error.
     pub speed_gain: f64,
+    /// Integral gain of the speed controller, 1/s: the error's integral (m) times this adds to
+    /// the flow's speed, so the machine holds its target speed whatever the leakage and the
+    /// wheels' spread in a turn.
+    pub speed_integral_per_s: f64,
     /// The anti-spin valves' slip allowance: a wheel faster than `(1 + slip)·v/r` is throttled.
     pub anti_spin_slip: f64,
 }
@@ -85,6 +88,7 @@ impl DriveSpec {
             leakage_m3_s_pa: 4.0e-11,
             max_pump_flow_m3_s: 200.0e-3 / 60.0,
             speed_gain: 1.0,
+            speed_integral_per_s: 1.0,
             anti_spin_slip: 0.3,
         }
     }
@@ -102,6 +106,7 @@ impl DriveSpec {
             leakage_m3_s_pa: d.leakage_l_min_mpa / 1000.0 / 60.0 / 1.0e6,
             max_pump_flow_m3_s: d.max_pump_flow_l_min / 1000.0 / 60.0,
             speed_gain: d.speed_gain,
+            speed_integral_per_s: d.speed_integral_per_s,
             anti_spin_slip: d.anti_spin_slip,
         }
     }
@@ -128,6 +133,7 @@ impl DriveSpec {
         for (name, v) in [
             ("leakage_m3_s_pa", self.leakage_m3_s_pa),
             ("speed_gain", self.speed_gain),
+            ("speed_integral_per_s", self.speed_integral_per_s),
             ("anti_spin_slip", self.anti_spin_slip),
         ] {
             if !(v.is_finite() && v >= 0.0) {
@@ -151,6 +157,8 @@ pub struct DriveState {
     pub pump_flow_m3_s: f64,
     /// The relief valve was open in the last step.
     pub at_relief: bool,
+    /// The speed controller's integral of the speed error, m.
+    pub speed_error_m: f64,
 }
 
 /// The drive: its spec and its state.
@@ -190,9 +198,24 @@ impl Drive {
     ) -> [f64; 6] {
         let s = &self.spec;
         let per_speed = 6.0 * s.motor_displacement_m3_rad / s.wheel_radius_m;
+        let mut integral = self.state.speed_error_m;
         let pump = match target_speed_m_s {
-            Some(v) => per_speed * (v + s.speed_gain * (v - speed_m_s)),
-            None => 0.0,
+            Some(v) => {
+                let error = v - speed_m_s;
+                let flow = |i: f64| {
+                    per_speed * (v + s.speed_gain * error + s.speed_integral_per_s * i)
+                };
+                let next = integral + error * dt_s;
+                // Anti-windup: the integral grows only while the pump has flow to give for it.
+                if flow(next).abs() <= s.max_pump_flow_m3_s || next.abs() < integral.abs() {
+                    integral = next;
+                }
+                flow(integral)
+            }
+            None => {
+                integral = 0.0;
+                0.0
+            }
         };
         let pump = pump.clamp(-s.max_pump_flow_m3_s, s.max_pump_flow_m3_s);
         let motors: f64 = s.motor_displacement_m3_rad * wheel_rad_s.iter().sum::<f64>();
@@ -205,6 +228,7 @@ impl Drive {
             pressure_pa: p.clamp(-relief, relief),
             pump_flow_m3_s: pump,
             at_relief: p.abs() >= relief,
+            speed_error_m: integral,
         };
         let torque = self.torque_n_m();
         let reference = speed_m_s.abs().max(ANTI_SPIN_MIN_SPEED_M_S) / s.wheel_radius_m;

@@ -239,6 +239,7 @@ pub fn problems(d: &ChassisDescription) -> Vec<Problem> {
     c.non_negative("drive.leakage_l_min_mpa", dr.leakage_l_min_mpa);
     c.positive("drive.max_pump_flow_l_min", dr.max_pump_flow_l_min);
     c.non_negative("drive.speed_gain", dr.speed_gain);
+    c.non_negative("drive.speed_integral_per_s", dr.speed_integral_per_s);
     c.non_negative("drive.anti_spin_slip", dr.anti_spin_slip);
 
     let p = &d.nominal_pose;

@@ -7,7 +7,7 @@ use crate::metrics::{Sample, StepOutcome, Summary};
 use crate::scenario::Scenario;
 use crate::terrain::Terrain;
 use chassis_model::{BodyId, Chassis};
-use nalgebra::Isometry3;
+use nalgebra::{Isometry3, Vector3};
 
 /// Why an observer could not take a step's data. It stops the run like a failed CSV write.
 pub type ObserverError = Box<dyn std::error::Error + Send + Sync>;
@@ -53,6 +53,15 @@ impl<'a> LogTick<'a> {
     /// A body's world pose now.
     pub fn pose(&self, id: BodyId) -> Isometry3<f64> {
         self.world.pose(id)
+    }
+
+    /// A body's velocity now: its CM's linear velocity and its angular velocity, world. The
+    /// cylinders' barrels and rods, drawn but not simulated, have none (zero).
+    pub fn velocity(&self, id: BodyId) -> (Vector3<f64>, Vector3<f64>) {
+        match id {
+            BodyId::Barrel(_) | BodyId::Rod(_) => (Vector3::zeros(), Vector3::zeros()),
+            _ => crate::vehicle::sense::body_velocity(&self.world.physics, &self.world.vehicle, id),
+        }
     }
 }
 
