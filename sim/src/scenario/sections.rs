@@ -129,8 +129,9 @@ pub struct Timing {
     /// Default 1: the cost of a step is almost all per substep, and more sweeps within one
     /// substep buy the same accuracy for less (docs/performance.md).
     pub solver_iterations: u32,
-    /// Projected Gauss-Seidel sweeps over the constraints in each substep. Default 4: with 2 the
-    /// tilt table tips 0.1° and the steady circle lifts 1.6 % early at the default step.
+    /// Projected Gauss-Seidel sweeps over the constraints in each substep. Default 12: the
+    /// joints' sag under the parked load (their anchors' separation) stays under a millimetre;
+    /// with 4 it reaches 1.9 mm at the downhill bogie's hinge, with 8 1.1 mm (docs/performance.md).
     pub pgs_iterations: u32,
     /// Controller period, s; a whole number of physics steps.
     pub control_period_s: f64,
@@ -146,7 +147,7 @@ impl Default for Timing {
         Self {
             dt_s: 0.0025,
             solver_iterations: 1,
-            pgs_iterations: 4,
+            pgs_iterations: 12,
             control_period_s: 0.01,
             // The landing's tyre bounce dies out in about 0.3 s (ζ ≈ 0.3 at 16 Hz).
             settle_s: 0.5,

@@ -87,7 +87,7 @@ fn defaults_are_filled_and_printed() {
     assert_eq!(s.controller, ControllerConfig::None {});
     assert_eq!(s.timing, Timing::default());
     assert_eq!(s.timing.solver_iterations, 1);
-    assert_eq!(s.timing.pgs_iterations, 4);
+    assert_eq!(s.timing.pgs_iterations, 12);
     assert_eq!(s.output.log_period_s, 0.01);
     assert_eq!(s.rollover.liftoff_debounce_s, 0.05);
     assert_eq!(
@@ -104,7 +104,7 @@ fn defaults_are_filled_and_printed() {
         "uphill_side = \"left\"",
         "dt_s = 0.0025",
         "solver_iterations = 1",
-        "pgs_iterations = 4",
+        "pgs_iterations = 12",
         "log_period_s = 0.01",
         "roll_limit_deg = 45.0",
         "liftoff_threshold_n = 50.0",

@@ -153,3 +153,4 @@ fn physics_bodies_sit_where_the_product_of_exponentials_puts_them() {
         }
     }
 }
+
