@@ -97,7 +97,7 @@ pub struct CylinderSpecError {
 impl CylinderSpec {
     /// The paper's cylinder (bore 80 mm, rod 55 mm) on a 14 MPa, 30 L/min supply, with a 30 ms
     /// valve, a 5 /s servo (overdamped with that valve, see [`CylinderSpec::validate`]), 5 mm
-    /// cushions, and the oil of the shipped chassis (1 GPa, 0.1 L of hose and 0.02 L of dead
+    /// cushions, and the oil of the shipped chassis (0.8 GPa, 0.25 L of hose and 0.02 L of dead
     /// volume per chamber, 20 kN·s/m). The stroke depends on the leg's mounting, so it is a
     /// parameter.
     pub fn paper(min_length_m: f64, max_length_m: f64) -> Self {
@@ -111,8 +111,8 @@ impl CylinderSpec {
             max_length_m,
             servo_gain_per_s: 5.0,
             end_band_m: 0.005,
-            bulk_modulus_pa: 1.0e9,
-            hose_volume_m3: 0.1e-3,
+            bulk_modulus_pa: 0.8e9,
+            hose_volume_m3: 0.25e-3,
             dead_volume_m3: 0.02e-3,
             damping_n_s_m: 2.0e4,
         }

@@ -154,8 +154,10 @@ impl World<'_> {
             let length = mechanism.length(swing);
             // dL/dθ: the lever arm; positive, a longer cylinder is a larger swing.
             let arm = mechanism.length_rate(swing);
+            let rest_at_start = out.rest_length_m - out.valve_speed_m_s * dt;
             let spring = HingeSpring {
-                rest_rad: swing + (out.rest_length_m - length) / arm,
+                rest_rad: swing + (rest_at_start - length) / arm,
+                rest_rate_rad_s: out.valve_speed_m_s / arm,
                 stiffness_n_m_rad: out.stiffness_n_m * arm * arm,
                 damping_n_m_s_rad: out.damping_n_s_m * arm * arm,
                 max_torque_n_m: out.force_bound_n(length) * arm,

@@ -62,20 +62,26 @@ pub fn set_articulation(
 /// One cylinder as the engine sees it: a spring-damper on its leg's hinge.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HingeSpring {
+    /// The swing at which the spring carries no torque at the step's start, rad, and how fast
+    /// the valve's flow moves it, rad/s.
     pub rest_rad: f64,
+    pub rest_rate_rad_s: f64,
     pub stiffness_n_m_rad: f64,
     pub damping_n_m_s_rad: f64,
     pub max_torque_n_m: f64,
 }
 
 /// One cylinder's spring on its leg's hinge: an implicit spring-damper motor bounded by the
-/// relief limit.
+/// relief limit. The engine's motor applies `k·(rest + h·rate − θ) + c·(rate − θ̇)` at the end
+/// of each substep h: with one substep per step that is the oil spring with its rest moved by
+/// the step's flow, damped against the rod's motion relative to the valve's.
 pub fn set_cylinder(world: &mut PhysicsWorld, vehicle: &Vehicle, index: usize, s: &HingeSpring) {
     if let Some(j) = world.impulse_joints.get_mut(vehicle.hinges[index], true) {
         j.data.set_motor_model(JointAxis::AngX, MotorModel::ForceBased);
-        j.data.set_motor_position(
+        j.data.set_motor(
             JointAxis::AngX,
             s.rest_rad as f32,
+            s.rest_rate_rad_s as f32,
             s.stiffness_n_m_rad as f32,
             s.damping_n_m_s_rad as f32,
         );
