@@ -202,9 +202,8 @@ impl Drive {
         let pump = match target_speed_m_s {
             Some(v) => {
                 let error = v - speed_m_s;
-                let flow = |i: f64| {
-                    per_speed * (v + s.speed_gain * error + s.speed_integral_per_s * i)
-                };
+                let flow =
+                    |i: f64| per_speed * (v + s.speed_gain * error + s.speed_integral_per_s * i);
                 let next = integral + error * dt_s;
                 // Anti-windup: the integral grows only while the pump has flow to give for it.
                 if flow(next).abs() <= s.max_pump_flow_m3_s || next.abs() < integral.abs() {
@@ -279,10 +278,18 @@ mod tests {
     #[test]
     fn the_shipped_motors_give_the_assumed_torque_at_the_relief_setting() {
         let s = DriveSpec::shipped(0.26);
-        assert!((s.max_torque_n_m() - 1000.0).abs() < 1e-6, "{}", s.max_torque_n_m());
+        assert!(
+            (s.max_torque_n_m() - 1000.0).abs() < 1e-6,
+            "{}",
+            s.max_torque_n_m()
+        );
         let chassis = chassis_model::Chassis::default_asset().expect("shipped chassis");
         let c = DriveSpec::from_chassis(&chassis);
-        assert!((c.max_torque_n_m() - 1000.0).abs() < 1.0, "{}", c.max_torque_n_m());
+        assert!(
+            (c.max_torque_n_m() - 1000.0).abs() < 1.0,
+            "{}",
+            c.max_torque_n_m()
+        );
         assert_eq!(c.validate(), Ok(()));
     }
 
@@ -295,7 +302,11 @@ mod tests {
         let j = 960.0 * 0.26 * 0.26 / 6.0;
         let v = roll(&mut d, Some(2.0), 0.0, 10.0, j);
         assert!((v - 2.0).abs() < 0.02, "{v} m/s");
-        assert!(d.state().pressure_pa.abs() < 1.0e5, "{} Pa", d.state().pressure_pa);
+        assert!(
+            d.state().pressure_pa.abs() < 1.0e5,
+            "{} Pa",
+            d.state().pressure_pa
+        );
     }
 
     /// Braked, the pump stops: the motors pump against it and the relief valve holds the
@@ -313,7 +324,10 @@ mod tests {
             v += t[0] / j * r * DT;
         }
         assert!(v.abs() < 0.05, "{v} m/s after 3 s");
-        assert!((peak - d.spec().max_torque_n_m()).abs() < 1e-6, "{peak} N·m");
+        assert!(
+            (peak - d.spec().max_torque_n_m()).abs() < 1e-6,
+            "{peak} N·m"
+        );
     }
 
     /// The wheels share one pressure: with one wheel turning faster (an outer wheel in a turn)

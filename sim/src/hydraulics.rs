@@ -696,9 +696,6 @@ mod tests {
         assert!(out.valve_speed_m_s <= 0.0);
     }
 
-
-
-
     #[test]
     fn invalid_specs_list_every_problem() {
         let mut s = spec();

@@ -81,8 +81,8 @@ fn at_a_constant_speed_the_wheel_loads_are_constant_and_the_free_rolling_statics
     let dir = scratch("chassis_drive_constant_speed");
     let mut loads = Loads::default();
     let controller = s.controller.build(std::path::Path::new(".")).expect("none");
-    let summary = sim::run::run_observed(&s, &chassis, controller, &dir, &mut loads)
-        .expect("the run starts");
+    let summary =
+        sim::run::run_observed(&s, &chassis, controller, &dir, &mut loads).expect("the run starts");
     assert_eq!(summary.status, sim::metrics::Status::Completed);
     // From 1 s after the acceleration ends to 10 s later, in windows of 0.5 s.
     let from = speed / accel + 1.0;
@@ -108,9 +108,11 @@ fn at_a_constant_speed_the_wheel_loads_are_constant_and_the_free_rolling_statics
         .collect();
     for t in Tyre::ALL {
         let i = t.index();
-        let (lo, hi) = windows.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), w| {
-            (a.min(w[i]), b.max(w[i]))
-        });
+        let (lo, hi) = windows
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), w| {
+                (a.min(w[i]), b.max(w[i]))
+            });
         assert!(
             hi - lo < 0.01 * weight_share,
             "{}: the 0.5 s mean load ranges over {lo:.1}..{hi:.1} N",
@@ -155,7 +157,10 @@ impl RunObserver for Slips {
             let heading = axle.cross(&Vector3::z()).normalize();
             let across = Vector3::z().cross(&heading);
             let along = v.dot(&heading);
-            ((w.dot(&axle) * self.radius_m - along) / along, v.dot(&across))
+            (
+                (w.dot(&axle) * self.radius_m - along) / along,
+                v.dot(&across),
+            )
         };
         let both = Tyre::ALL.map(wheel);
         self.rows.push((
@@ -198,8 +203,8 @@ fn in_a_steady_articulated_circle_every_rolling_wheel_turns_at_its_own_speed() {
         ..Slips::default()
     };
     let controller = s.controller.build(std::path::Path::new(".")).expect("none");
-    let summary = sim::run::run_observed(&s, &chassis, controller, &dir, &mut slips)
-        .expect("the run starts");
+    let summary =
+        sim::run::run_observed(&s, &chassis, controller, &dir, &mut slips).expect("the run starts");
     assert_eq!(summary.status, sim::metrics::Status::Completed);
     assert!(!summary.rollover);
     assert!(slips.rows.len() > 100, "{} steps", slips.rows.len());
@@ -208,9 +213,17 @@ fn in_a_steady_articulated_circle_every_rolling_wheel_turns_at_its_own_speed() {
         for t in Tyre::ALL {
             let i = t.index();
             if t.mount == chassis_model::WheelMount::BogieFront {
-                assert!(lateral[i].abs() > 0.1, "{} at {time} s: {lateral:?}", t.name());
+                assert!(
+                    lateral[i].abs() > 0.1,
+                    "{} at {time} s: {lateral:?}",
+                    t.name()
+                );
             } else {
-                assert!(lateral[i].abs() < 0.01, "{} at {time} s: {lateral:?}", t.name());
+                assert!(
+                    lateral[i].abs() < 0.01,
+                    "{} at {time} s: {lateral:?}",
+                    t.name()
+                );
                 assert!(slip[i].abs() < 0.01, "{} at {time} s: {slip:?}", t.name());
             }
         }

@@ -232,7 +232,10 @@ pub fn problems(d: &ChassisDescription) -> Vec<Problem> {
     c.non_negative("hydraulics.damping_n_s_m", h.damping_n_s_m);
 
     let dr = &d.drive;
-    c.positive("drive.motor_displacement_cc_rev", dr.motor_displacement_cc_rev);
+    c.positive(
+        "drive.motor_displacement_cc_rev",
+        dr.motor_displacement_cc_rev,
+    );
     c.positive("drive.relief_pressure_pa", dr.relief_pressure_pa);
     c.positive("drive.line_volume_l", dr.line_volume_l);
     c.positive("drive.bulk_modulus_pa", dr.bulk_modulus_pa);

@@ -7,8 +7,8 @@
 use super::world::World;
 use super::{Model, State};
 use crate::scenario::{Manoeuvre, Scenario};
-use crate::vehicle::{ContactModel, actuate, convert, sense};
 use crate::vehicle::actuate::{Brake, HingeSpring};
+use crate::vehicle::{ContactModel, actuate, convert, sense};
 use chassis_model::{CylinderId, Tyre};
 use controllers::Command;
 use nalgebra::{UnitQuaternion, Vector3};

@@ -32,8 +32,13 @@ pub fn set_articulation(
     target_rad: f64,
 ) {
     let now = super::sense::measured_pose(world, vehicle);
-    let chain = |yaw: f64, pitch: f64, roll: f64| UnitQuaternion::from_euler_angles(roll, pitch, yaw);
-    let (yaw, pitch, roll) = (now.articulation_rad, now.waist_pitch_rad, now.waist_roll_rad);
+    let chain =
+        |yaw: f64, pitch: f64, roll: f64| UnitQuaternion::from_euler_angles(roll, pitch, yaw);
+    let (yaw, pitch, roll) = (
+        now.articulation_rad,
+        now.waist_pitch_rad,
+        now.waist_roll_rad,
+    );
     let Some(j) = world.impulse_joints.get_mut(vehicle.waist, true) else {
         return;
     };
@@ -45,15 +50,30 @@ pub fn set_articulation(
     );
     let [yaw_range, pitch_range, roll_range] = vehicle.waist_ranges_rad;
     let limits = [
-        (JointAxis::AngZ, 2, yaw_range.map(|r| r.map(|a| chain(a, pitch, roll)))),
-        (JointAxis::AngY, 1, pitch_range.map(|r| r.map(|a| chain(yaw, a, roll)))),
-        (JointAxis::AngX, 0, roll_range.map(|r| r.map(|a| chain(yaw, pitch, a)))),
+        (
+            JointAxis::AngZ,
+            2,
+            yaw_range.map(|r| r.map(|a| chain(a, pitch, roll))),
+        ),
+        (
+            JointAxis::AngY,
+            1,
+            pitch_range.map(|r| r.map(|a| chain(yaw, a, roll))),
+        ),
+        (
+            JointAxis::AngX,
+            0,
+            roll_range.map(|r| r.map(|a| chain(yaw, pitch, a))),
+        ),
     ];
     for (axis, index, ends) in limits {
         if let Some([lo, hi]) = ends {
             j.data.set_limits(
                 axis,
-                [limit_angle(&lo, index) as f32, limit_angle(&hi, index) as f32],
+                [
+                    limit_angle(&lo, index) as f32,
+                    limit_angle(&hi, index) as f32,
+                ],
             );
         }
     }
@@ -77,7 +97,8 @@ pub struct HingeSpring {
 /// the step's flow, damped against the rod's motion relative to the valve's.
 pub fn set_cylinder(world: &mut PhysicsWorld, vehicle: &Vehicle, index: usize, s: &HingeSpring) {
     if let Some(j) = world.impulse_joints.get_mut(vehicle.hinges[index], true) {
-        j.data.set_motor_model(JointAxis::AngX, MotorModel::ForceBased);
+        j.data
+            .set_motor_model(JointAxis::AngX, MotorModel::ForceBased);
         j.data.set_motor(
             JointAxis::AngX,
             s.rest_rad as f32,
@@ -124,7 +145,10 @@ pub fn set_brake(
     tyre: Tyre,
     brake: Brake,
 ) {
-    if let Some(j) = world.impulse_joints.get_mut(vehicle.wheels[tyre.index()], true) {
+    if let Some(j) = world
+        .impulse_joints
+        .get_mut(vehicle.wheels[tyre.index()], true)
+    {
         let (target, stiffness, damping) = match brake {
             Brake::Released => {
                 j.data.motor_axes.remove(JointAxesMask::ANG_Y);
@@ -138,7 +162,8 @@ pub fn set_brake(
                 model.brake_damping_n_m_s_rad,
             ),
         };
-        j.data.set_motor_model(JointAxis::AngY, MotorModel::ForceBased);
+        j.data
+            .set_motor_model(JointAxis::AngY, MotorModel::ForceBased);
         j.data
             .set_motor(JointAxis::AngY, target as f32, 0.0, stiffness, damping);
         j.data

@@ -14,7 +14,11 @@ pub fn body_pose(world: &PhysicsWorld, vehicle: &Vehicle, id: BodyId) -> Isometr
             let (b, e) = cylinder_ends(world, vehicle, c);
             let rot = UnitQuaternion::rotation_between(&Vector3::x(), &(e - b))
                 .unwrap_or_else(UnitQuaternion::identity);
-            let origin = if matches!(id, BodyId::Barrel(_)) { b } else { e };
+            let origin = if matches!(id, BodyId::Barrel(_)) {
+                b
+            } else {
+                e
+            };
             Isometry3::from_parts(nalgebra::Translation3::from(origin.coords), rot)
         }
         _ => convert::to_isometry(world.bodies[vehicle.body(id)].position()),
@@ -41,8 +45,8 @@ pub fn swing_rate_rad_s(world: &PhysicsWorld, vehicle: &Vehicle, id: CylinderId)
     let parent = vehicle.body(Kinematics::cylinder_parent(id));
     let leg = vehicle.body(BodyId::Leg(id));
     let rel = world.bodies[leg].angvel() - world.bodies[parent].angvel();
-    let axis = convert::to_isometry(world.bodies[parent].position()).rotation
-        * Kinematics::hinge_axis(id);
+    let axis =
+        convert::to_isometry(world.bodies[parent].position()).rotation * Kinematics::hinge_axis(id);
     convert::to_vec(rel).dot(&axis)
 }
 

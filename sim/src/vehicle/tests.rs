@@ -81,10 +81,7 @@ fn parked_on_30_degrees_the_ground_carries_m_g_cos_slope_and_the_cylinders_hold(
     let end = sense::measured_pose(&p.w.physics, &p.w.vehicle);
     for i in 0..6 {
         let drift = (end.swing_rad[i] - start.swing_rad[i]).to_degrees().abs();
-        assert!(
-            drift < 0.05,
-            "leg {i} swung {drift}° with its valve closed"
-        );
+        assert!(drift < 0.05, "leg {i} swung {drift}° with its valve closed");
     }
 }
 
@@ -153,4 +150,3 @@ fn physics_bodies_sit_where_the_product_of_exponentials_puts_them() {
         }
     }
 }
-

@@ -72,9 +72,7 @@ pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
     );
     println!(
         "dt_s: {}  solver substeps: {}  pgs iterations: {}",
-        t.dt_s,
-        t.solver_iterations,
-        t.pgs_iterations
+        t.dt_s, t.solver_iterations, t.pgs_iterations
     );
     println!("runs: {}", rates.len());
     println!("median steps_per_s: {:.0}", median(rates));
