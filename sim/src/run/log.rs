@@ -1,6 +1,7 @@
 //! The log tick, every `output.log_period_s`: the machine sensed, the metrics stage (measures,
 //! lift-off and rollover detectors, the summary), the time series' row, the observer, and the
-//! manoeuvre's own detectors (which may end a tilt table once it has tipped).
+//! manoeuvre's own detectors (which may end a tilt table once it has tipped). A run ends
+//! `rollover.grace_s` after a rollover.
 
 use super::{Flow, LogTick, Model, RunError, RunObserver, State, sense};
 use crate::record::{RecordError, TimeseriesWriter};
@@ -53,8 +54,15 @@ pub(super) fn tick(
         .on_log_tick(&LogTick::new(time_s, &sample, &outcome, &extra, &s.world))
         .map_err(RunError::Observer)?;
     let table_deg = m.scenario.ground_tilt_rad(time_s).to_degrees();
-    Ok(s.manoeuvre
-        .update(time_s, targets.tilt_rad, table_deg, &outcome.metrics))
+    let detected = s
+        .manoeuvre
+        .update(time_s, targets.tilt_rad, table_deg, &outcome.metrics);
+    // A run ends a grace period after its rollover: what follows is the machine tumbling.
+    let rolled = s
+        .metrics
+        .rollover()
+        .is_some_and(|r| time_s >= r.time_s + m.scenario.rollover.grace_s - 1e-9);
+    Ok(if rolled { Flow::Break(()) } else { detected })
 }
 
 /// Column names for controller signals: letters, digits and `_` only.

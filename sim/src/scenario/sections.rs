@@ -191,6 +191,9 @@ pub struct Rollover {
     /// read as an instant of rollover; the manoeuvre itself (turn-in, roll, load transfer) is
     /// slower than 2 Hz.
     pub accel_filter_hz: f64,
+    /// How long a run goes on after a rollover, s: the start of the fall stays in the record,
+    /// the tumbling does not.
+    pub grace_s: f64,
 }
 
 impl Rollover {
@@ -215,6 +218,7 @@ impl Default for Rollover {
             liftoff_threshold_n: 50.0,
             liftoff_debounce_s: 0.05,
             accel_filter_hz: 5.0,
+            grace_s: 0.5,
         }
     }
 }

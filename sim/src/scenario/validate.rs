@@ -134,6 +134,7 @@ pub(crate) fn validate(s: &Scenario, limits: &Limits) -> Result<(), Vec<Problem>
     c.non_negative("rollover.liftoff_threshold_n", r.liftoff_threshold_n);
     c.non_negative("rollover.liftoff_debounce_s", r.liftoff_debounce_s);
     c.range("rollover.accel_filter_hz", r.accel_filter_hz, 0.0, 1000.0);
+    c.range("rollover.grace_s", r.grace_s, 0.0, 60.0);
     if let Some(e) = &s.expect {
         e.check(s.output.log_period_s, &mut c.0);
     }
