@@ -8,8 +8,10 @@
 //! The pure parts need no physics world:
 //! - [`scenario`]: the strict TOML scenario format (layered defaults, file and `--set`
 //!   overrides), its validation and the manoeuvre profiles the step loop follows;
-//! - [`hydraulics`]: the cylinder model of the actuator stage (servo, valve lag, flow, force and
-//!   stroke limits);
+//! - [`hydraulics`]: the cylinder model of the actuator stage (servo, valve lag, flow and stroke
+//!   limits, the oil spring between the pins and its relief limits);
+//! - [`drive`]: the hydrostatic wheel drive (the pump's speed controller, the shared pressure,
+//!   each wheel's torque and its anti-spin valve);
 //! - [`terrain`]: the slope plane or heightfield, its height and frame queries, the height-file
 //!   format and the seeded roughness generator (and, with a rapier world, [`terrain::insert_ground`]);
 //! - [`metrics`]: the per-step stability measures, the lift-off, rollover and manoeuvre
@@ -19,8 +21,9 @@
 //! - [`stable`]: the one hash (FNV-1a) and the one seeded generator (SplitMix64), whose output
 //!   never changes with a dependency.
 //!
-//! [`vehicle`] is the Rapier model of the machine: bodies placed by the kinematics, the joints,
-//! and reading joint angles and wheel loads back. [`run`] is the step loop over it, in named
+//! [`vehicle`] is the Rapier model of the machine: a tree of fourteen bodies placed by the
+//! kinematics, its joints, the cylinders' springs on the leg hinges, and reading joint angles,
+//! wheel loads and hinge torques back. [`run`] is the step loop over it, in named
 //! stages, and [`run::prepare`], the one way a scenario is made ready to run (its chassis
 //! loaded, the scenario checked against the chassis' limits, its controller built).
 //!
