@@ -31,8 +31,8 @@
 //! let spec = DriveSpec::shipped(0.26);
 //! let mut drive = Drive::new(spec).expect("valid");
 //! // Standing still with the machine asked to move: the pump fills the lines, pressure rises.
-//! let t = drive.step(Some(1.0), 0.0, &[0.0; 6], 0.0025);
-//! assert!(t > 0.0);
+//! let torques = drive.step(Some(1.0), 0.0, &[0.0; 6], 0.0025);
+//! assert!(torques.iter().all(|&t| t > 0.0));
 //! ```
 
 use serde::{Deserialize, Serialize};

@@ -43,8 +43,8 @@
 //! let out = cyl.step(&CylinderCommand::Rate { m_s: 0.05 }, 0.0025);
 //! assert!(out.valve_speed_m_s > 0.0 && out.valve_speed_m_s < 0.05); // the valve lags
 //! assert!(out.rest_length_m > 0.60);
-//! // ... the physics moves the rod against the oil spring, then reports back:
-//! cyl.observe(Measurement { length_m: 0.60, rate_m_s: 0.0 });
+//! // ... the physics moves the rod against the oil spring, then reports back what it did:
+//! cyl.observe(Measurement { length_m: 0.60, rate_m_s: 0.0, force_n: 1.0e3, stop_force_n: 0.0 });
 //! assert!(cyl.state().force_n > 0.0); // the oil is compressed: it pushes
 //! ```
 
@@ -254,9 +254,11 @@ pub struct Measurement {
     pub length_m: f64,
     /// Positive when extending.
     pub rate_m_s: f64,
-    /// The force the engine's spring and the stroke ends passed through the rod, N, positive
-    /// pushing.
+    /// The force the oil passed through the rod (the engine's spring), N, positive pushing.
     pub force_n: f64,
+    /// The force the stroke ends' mechanical stops passed, N, positive pushing: the cylinder's
+    /// steel, not its oil, so no relief valve bounds it.
+    pub stop_force_n: f64,
 }
 
 /// Which limit bit during the last step.
@@ -281,8 +283,10 @@ pub struct CylinderState {
     pub length_m: f64,
     /// Last measured rate, m/s.
     pub rate_m_s: f64,
-    /// The force after the last step, N (positive push).
+    /// The oil's force after the last step, N (positive push).
     pub force_n: f64,
+    /// The stroke ends' force after the last step, N (positive push).
+    pub stop_force_n: f64,
     pub saturation: Saturation,
 }
 
@@ -295,6 +299,7 @@ impl CylinderState {
             length_m,
             rate_m_s: 0.0,
             force_n: 0.0,
+            stop_force_n: 0.0,
             saturation: Saturation::default(),
         }
     }
@@ -415,6 +420,7 @@ impl Cylinder {
             s.rest_length_m = m.length_m - pull / k;
         }
         s.force_n = m.force_n;
+        s.stop_force_n = m.stop_force_n;
         // The bound is met to the engine's rounding, so "at the limit" needs a small tolerance.
         const AT_LIMIT: f64 = 0.999;
         s.saturation.force = s.force_n >= AT_LIMIT * push || -s.force_n >= AT_LIMIT * pull;
@@ -538,6 +544,7 @@ mod tests {
                 length_m: length,
                 rate_m_s: out.valve_speed_m_s,
                 force_n: 0.0,
+                stop_force_n: 0.0,
             });
             each((i + 1) as f64 * DT, &out, length);
         }
@@ -754,6 +761,7 @@ mod tests {
                 length_m: 0.60 - sag,
                 rate_m_s: 0.0,
                 force_n: 2.0e4,
+                stop_force_n: 0.0,
             });
             cyl.step(&CylinderCommand::Hold, DT);
         }
@@ -772,6 +780,7 @@ mod tests {
             length_m: 0.59,
             rate_m_s: 0.0,
             force_n: s.max_push_n(),
+            stop_force_n: 0.0,
         });
         assert!(cyl.state().saturation.force);
         // The relief vented the oil: λ sits where the limit's compression is.
@@ -786,6 +795,7 @@ mod tests {
             length_m: rest + 0.02,
             rate_m_s: 0.0,
             force_n: -s.max_pull_n(),
+            stop_force_n: 0.0,
         });
         let k2 = s.oil_stiffness_n_m(rest + 0.02);
         let vented = cyl.state().rest_length_m;

@@ -115,8 +115,10 @@ pub struct CylinderSample {
     pub length_m: f64,
     /// Positive extending.
     pub rate_m_s: f64,
-    /// Positive pushing.
+    /// The oil's force, positive pushing.
     pub force_n: f64,
+    /// The stroke ends' force, positive pushing.
+    pub stop_force_n: f64,
     pub saturation: Saturation,
 }
 

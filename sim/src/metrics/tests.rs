@@ -42,6 +42,7 @@ pub(crate) fn box_sample(slope_rad: f64, accel: Vector3<f64>, load_n: [f64; 6]) 
         length_m: 0.6,
         rate_m_s: 0.0,
         force_n: 1.0e4,
+        stop_force_n: 0.0,
         saturation: Saturation::default(),
     };
     Sample {

@@ -59,6 +59,7 @@ pub fn metric_columns() -> Vec<String> {
             format!("cyl_{n}_length_m"),
             format!("cyl_{n}_rate_m_s"),
             format!("cyl_{n}_force_n"),
+            format!("cyl_{n}_stop_force_n"),
             format!("cyl_{n}_sat"),
         ]);
     }
@@ -113,6 +114,12 @@ pub fn metric_values(m: &Metrics, out: &mut Vec<f64>) {
         f64::from(u8::from(m.body_ground_contact)),
     ]);
     for c in &m.cylinders {
-        out.extend([c.length_m, c.rate_m_s, c.force_n, f64::from(sat_bits(c))]);
+        out.extend([
+            c.length_m,
+            c.rate_m_s,
+            c.force_n,
+            c.stop_force_n,
+            f64::from(sat_bits(c)),
+        ]);
     }
 }

@@ -33,6 +33,8 @@ mod physics;
 mod prepare;
 mod sense;
 mod settle;
+#[cfg(test)]
+mod tests;
 mod world;
 
 use crate::metrics::{ManoeuvreDetector, MetricsConfig, MetricsState, Summary, Watch};

@@ -52,10 +52,12 @@ impl World<'_> {
             let swing = pose.swing(id);
             let arm = mechanism.length_rate(swing);
             let rate = sense::swing_rate_rad_s(&self.physics, &self.vehicle, id);
+            let (oil, stops) = sense::hinge_torques_n_m(&self.physics, &self.vehicle, id);
             self.cylinders[id.index()].observe(Measurement {
                 length_m: mechanism.length(swing),
                 rate_m_s: arm * rate,
-                force_n: sense::hinge_torque_n_m(&self.physics, &self.vehicle, id) / arm,
+                force_n: oil / arm,
+                stop_force_n: stops / arm,
             });
         }
     }

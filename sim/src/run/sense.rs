@@ -34,6 +34,7 @@ pub fn take(w: &World<'_>, time_s: f64) -> Sample {
             length_m: s.length_m,
             rate_m_s: s.rate_m_s,
             force_n: s.force_n,
+            stop_force_n: s.stop_force_n,
             saturation: s.saturation,
         }
     });

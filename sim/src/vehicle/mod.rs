@@ -37,5 +37,3 @@ pub use build::{ContactModel, Vehicle, build_vehicle};
 /// holds to about 0.04 mm/s.
 pub const FRICTION_IN_BIAS_PASS: bool = true;
 
-#[cfg(test)]
-mod tests;

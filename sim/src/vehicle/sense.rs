@@ -133,20 +133,20 @@ pub fn wheel_load_n(world: &PhysicsWorld, collider: ColliderHandle) -> f64 {
         / dt
 }
 
-/// The torque a leg's hinge passed to the leg about its swing axis over the last substep, N·m,
-/// positive swinging it down: the cylinder's spring (the hinge's motor) and its stroke ends (the
-/// hinge's limits), from the engine's impulses (per substep).
-pub fn hinge_torque_n_m(world: &PhysicsWorld, vehicle: &Vehicle, id: CylinderId) -> f64 {
+/// The torques a leg's hinge passed to the leg about its swing axis over the last step, N·m,
+/// positive swinging it down, from the engine's impulses: the cylinder's oil spring (the
+/// hinge's motor) and its stroke ends' stops (the hinge's limits), in that order.
+pub fn hinge_torques_n_m(world: &PhysicsWorld, vehicle: &Vehicle, id: CylinderId) -> (f64, f64) {
     let p = &world.integration_parameters;
     let per_step = p.num_solver_iterations as f64 / f64::from(p.dt);
     world
         .impulse_joints
         .get(vehicle.hinges[id.index()])
-        .map_or(0.0, |j| {
+        .map_or((0.0, 0.0), |j| {
             let motor = j.data.motor(JointAxis::AngX).map_or(0.0, |m| m.impulse);
             let limit = j.data.limits(JointAxis::AngX).map_or(0.0, |l| l.impulse);
             // The engine reports the impulse on the parent: the leg gets its opposite.
-            -f64::from(motor + limit) * per_step
+            (-f64::from(motor) * per_step, -f64::from(limit) * per_step)
         })
 }
 

@@ -155,6 +155,8 @@ fn a_diverging_run_leaves_a_readable_recording() {
              source = { generator = { rms_height_m = 0.0, correlation_length_m = 1.0 } } }"
                 .into(),
             "manoeuvre.duration_s=60".into(),
+            // Followed past its rollover, which would otherwise end the run.
+            "rollover.grace_s=60".into(),
             "timing.dt_s=0.01".into(),
             "timing.control_period_s=0.01".into(),
             "output.log_period_s=0.1".into(),

@@ -20,7 +20,8 @@ const MAIN_PLOTS: [(&str, &str); 3] = [
 
 fn title(name: &str) -> String {
     match name {
-        "cylinder_force_n" => "Cylinder forces, N".into(),
+        "cylinder_force_n" => "Cylinder oil forces, N".into(),
+        "cylinder_stop_force_n" => "Cylinder stroke-end stop forces, N".into(),
         "cylinder_length_m" => "Cylinder lengths, m".into(),
         "cylinder_rate_m_s" => "Cylinder rates, m/s".into(),
         "saturation" => "Saturation (bits: 1 force, 2 speed, 4 stroke)".into(),

@@ -30,7 +30,10 @@ const RULES: &[Rule] = &[
     ("ltr", |c| c == "ltr" || c.starts_with("ltr_")),
     ("wheel_load_n", |c| c.starts_with("load_w")),
     ("cylinder_force_n", |c| {
-        c.starts_with("cyl_") && c.ends_with("_force_n")
+        c.starts_with("cyl_") && c.ends_with("_force_n") && !c.ends_with("_stop_force_n")
+    }),
+    ("cylinder_stop_force_n", |c| {
+        c.starts_with("cyl_") && c.ends_with("_stop_force_n")
     }),
     ("cylinder_length_m", |c| {
         c.starts_with("cyl_") && c.ends_with("_length_m")

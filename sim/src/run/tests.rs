@@ -1,7 +1,8 @@
-//! The assembled physics model against the kinematics and against statics.
+//! The assembled physics model, stepped by the run's own stages, against the kinematics and
+//! against statics.
 
-use super::{ContactModel, sense};
-use crate::run::World;
+use super::World;
+use crate::vehicle::{ContactModel, actuate, sense};
 use crate::scenario::Scenario;
 use chassis_model::{BodyId, Chassis, Kinematics, Pose, Tyre};
 use controllers::Command;
@@ -40,7 +41,7 @@ impl Parked<'_> {
         for _ in 0..(seconds / self.dt).round() as usize {
             self.w.drive_wheels(&self.model, None, self.dt);
             let w = &mut self.w;
-            super::actuate::set_articulation(
+            actuate::set_articulation(
                 &mut w.physics,
                 &w.vehicle,
                 &self.model,
