@@ -63,6 +63,25 @@ fn fast_shipped_scenarios_meet_their_expectations() {
     let lines = report.lines().join("\n");
     assert_eq!(report.exit_code(), 0, "\n{lines}");
     assert!(report.passed >= 12, "\n{lines}");
+    // Table 1's waist range holds before any rollover (the steady circle's and the long
+    // park's fixed waist never comes near it).
+    let runs = std::fs::read_dir(out.join("runs")).expect("the runs' folders");
+    let mut seen = 0;
+    for run in runs {
+        let summary = run.expect("a run folder").path().join("summary.json");
+        let text = std::fs::read_to_string(&summary).expect("summary.json");
+        let s: serde_json::Value = serde_json::from_str(&text).expect("JSON");
+        let articulation = s["max_abs_articulation_deg"]
+            .as_f64()
+            .unwrap_or_else(|| panic!("{}: no articulation", summary.display()));
+        assert!(
+            articulation <= 30.5,
+            "{}: the waist reached {articulation}° against its ±30°",
+            summary.display()
+        );
+        seen += 1;
+    }
+    assert_eq!(seen, report.scenarios.len());
 }
 
 fn check_dir(dir: &Path, out: &Path, update_golden: bool) -> check::CheckOutcome {
