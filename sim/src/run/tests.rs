@@ -2,8 +2,8 @@
 //! against statics.
 
 use super::World;
-use crate::vehicle::{ContactModel, actuate, sense};
 use crate::scenario::Scenario;
+use crate::vehicle::{ContactModel, actuate, sense};
 use chassis_model::{BodyId, Chassis, Kinematics, Pose, Tyre};
 use controllers::Command;
 

@@ -36,4 +36,3 @@ pub use build::{ContactModel, Vehicle, build_vehicle};
 /// legs' armature (see the chassis asset) and brakes that hold an angle, the parked machine
 /// holds to about 0.04 mm/s.
 pub const FRICTION_IN_BIAS_PASS: bool = true;
-
