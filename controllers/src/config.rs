@@ -1,6 +1,7 @@
-//! Choosing a controller in a scenario: `[controller] type = "none" | "pid" | "fuzzy"`.
+//! Choosing a controller in a scenario: `[controller] type = "none" | "pid" | "fuzzy" | "fmu"`.
 
 use crate::Controller;
+use crate::fmu::{FmuConfig, FmuController, FmuError};
 use crate::fuzzy::{Fis, FisError};
 use crate::fuzzy_controller::{FuzzyConfig, FuzzyController};
 use crate::none::NoControl;
@@ -20,6 +21,9 @@ pub enum ControllerError {
     /// The rule base could not be read; the error names the file.
     #[error(transparent)]
     RuleBase(#[from] FisError),
+    /// The FMU could not be opened or does not fit the mapping; the error names the FMU.
+    #[error(transparent)]
+    Fmu(#[from] FmuError),
 }
 
 impl ControllerError {
@@ -27,7 +31,7 @@ impl ControllerError {
     pub fn problems(&self) -> &[Problem] {
         match self {
             ControllerError::Invalid(p) => p,
-            ControllerError::RuleBase(_) => &[],
+            ControllerError::RuleBase(_) | ControllerError::Fmu(_) => &[],
         }
     }
 }
@@ -42,6 +46,8 @@ pub enum ControllerConfig {
     None {},
     Pid(PidConfig),
     Fuzzy(FuzzyConfig),
+    /// A co-simulation FMU ([`crate::fmu`]).
+    Fmu(FmuConfig),
 }
 
 impl Default for ControllerConfig {
@@ -62,11 +68,12 @@ impl ControllerConfig {
             ControllerConfig::None {} => Vec::new(),
             ControllerConfig::Pid(c) => pid_problems(c, prefix),
             ControllerConfig::Fuzzy(c) => c.problems(prefix),
+            ControllerConfig::Fmu(c) => c.problems(prefix),
         }
     }
 
-    /// Validates, loads the rule base (relative to `base_dir`, the scenario file's folder) and
-    /// builds the controller in its reset state.
+    /// Validates, loads the rule base or the FMU (relative to `base_dir`, the scenario file's
+    /// folder) and builds the controller in its reset state.
     pub fn build(&self, base_dir: &Path) -> Result<Box<dyn Controller + Send>, ControllerError> {
         let problems = self.validate();
         if !problems.is_empty() {
@@ -79,6 +86,7 @@ impl ControllerConfig {
                 let fis = Fis::load(base_dir.join(&c.rule_base))?;
                 Box::new(FuzzyController::new(c.clone(), fis)?)
             }
+            ControllerConfig::Fmu(c) => Box::new(FmuController::open(c, base_dir)?),
         })
     }
 }

@@ -8,7 +8,9 @@
 //! Nothing from the physics engine or the viewer crosses this boundary.
 //!
 //! Scenarios choose a controller with [`ControllerConfig`] (`[controller] type = "none" |
-//! "pid" | "fuzzy"`); library users can pass any type implementing [`Controller`].
+//! "pid" | "fuzzy" | "fmu"`); library users can pass any type implementing [`Controller`]
+//! (`sim/examples/roll_levelling` is one). [`fmu`] runs a co-simulation FMU (FMI 2.0) exported
+//! from Simulink, a Modelica tool or Python as the controller.
 //!
 //! # Sign convention
 //!
@@ -70,6 +72,7 @@
 
 pub mod boundary;
 mod config;
+pub mod fmu;
 pub mod fuzzy;
 mod fuzzy_controller;
 mod none;
@@ -81,6 +84,7 @@ pub use boundary::{
     WHEEL_NAMES,
 };
 pub use config::{ControllerConfig, ControllerError, Problem};
+pub use fmu::{FmuConfig, FmuController, FmuError};
 pub use fuzzy::{Fis, FisError};
 pub use fuzzy_controller::{
     Drive, FuzzyConfig, FuzzyController, FuzzyInput, FuzzyOutput, FuzzySignal,
@@ -112,5 +116,12 @@ pub trait Controller: std::fmt::Debug {
     /// The latest values of [`Controller::signal_names`], in the same order.
     fn signal_values(&self) -> Vec<f64> {
         Vec::new()
+    }
+
+    /// Why the controller could not compute its last command, if it could not (an external
+    /// model whose step failed, say); its command is then to hold. The step loop ends the run
+    /// as failed at the first tick this is set, naming the time.
+    fn failure(&self) -> Option<String> {
+        None
     }
 }

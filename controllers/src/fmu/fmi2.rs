@@ -1,0 +1,123 @@
+//! FMI 2.0 co-simulation FMUs through the `fmi` crate.
+
+use super::error::FmuError;
+use super::link::{Open, Slave};
+use super::model::{self, Plan};
+use super::{FmuConfig, archive_error};
+use fmi::fmi2::import::Fmi2Import;
+use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
+use fmi::fmi2::{Fmi2Error, Fmi2Res};
+use fmi::traits::FmiImport;
+use std::path::Path;
+
+/// Unpacks the FMU, checks it can be a controller and the mapping against its variables, and
+/// returns the resolved mapping and how to open an initialised instance.
+pub(crate) fn prepare(fmu: &Path, config: &FmuConfig) -> Result<(Plan, Open), FmuError> {
+    let import: Fmi2Import = fmi::import::from_path(fmu).map_err(|e| archive_error(fmu, e))?;
+    let md = import.model_description();
+    let Some(cs) = &md.co_simulation else {
+        return Err(FmuError::NotCoSimulation {
+            fmu: fmu.to_path_buf(),
+        });
+    };
+    let binary = import
+        .shared_lib_path(&cs.model_identifier)
+        .map_err(|e| FmuError::NoBinary {
+            fmu: fmu.to_path_buf(),
+            binary: e.to_string(),
+        })?;
+    if !import.archive_path().join(&binary).is_file() {
+        return Err(FmuError::NoBinary {
+            fmu: fmu.to_path_buf(),
+            binary: binary.display().to_string(),
+        });
+    }
+    let xml_path = import.archive_path().join("modelDescription.xml");
+    let xml = std::fs::read_to_string(&xml_path).map_err(|e| archive_error(fmu, e.into()))?;
+    let plan = model::from_fmi2(md, &xml).plan(config, fmu)?;
+    let parameters = plan.parameters.clone();
+    let path = fmu.to_path_buf();
+    let open: Open = Box::new(move || {
+        let call = |call: &'static str| {
+            let fmu = path.clone();
+            move |e: fmi::Error| FmuError::Call {
+                fmu,
+                call,
+                message: e.to_string(),
+            }
+        };
+        let instance = import
+            .instantiate_cs("controller", false, false)
+            .map_err(call("fmi2Instantiate"))?;
+        let mut slave = Fmi2Slave {
+            instance,
+            parameters,
+            _import: import,
+        };
+        slave.initialize().map_err(|message| FmuError::Call {
+            fmu: path.clone(),
+            call: "initialising",
+            message,
+        })?;
+        Ok(Box::new(slave) as Box<dyn Slave>)
+    });
+    Ok((plan, open))
+}
+
+/// An instance and the unpacked FMU it was loaded from (dropped after it).
+struct Fmi2Slave {
+    instance: InstanceCS,
+    parameters: Vec<(u32, f64)>,
+    _import: Fmi2Import,
+}
+
+/// `call returned Error`, or `Pending` (asynchronous steps are not asked for).
+fn status(call: &'static str) -> impl Fn(Result<Fmi2Res, Fmi2Error>) -> Result<(), String> {
+    move |r| match r {
+        Ok(Fmi2Res::OK | Fmi2Res::Warning) => Ok(()),
+        Ok(Fmi2Res::Pending) => Err(format!("{call} returned Pending")),
+        Err(e) => Err(format!("{call} returned {e}")),
+    }
+}
+
+impl Fmi2Slave {
+    /// Parameters, then the experiment from t = 0 with no stop time, then initialisation.
+    fn initialize(&mut self) -> Result<(), String> {
+        let (vrs, values): (Vec<u32>, Vec<f64>) = self.parameters.iter().copied().unzip();
+        if !vrs.is_empty() {
+            status("fmi2SetReal")(self.instance.set_real(&vrs, &values))?;
+        }
+        status("fmi2SetupExperiment")(Common::setup_experiment(
+            &mut self.instance,
+            None,
+            0.0,
+            None,
+        ))?;
+        status("fmi2EnterInitializationMode")(Common::enter_initialization_mode(
+            &mut self.instance,
+        ))?;
+        status("fmi2ExitInitializationMode")(Common::exit_initialization_mode(&mut self.instance))
+    }
+}
+
+impl Slave for Fmi2Slave {
+    fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), String> {
+        if vrs.is_empty() {
+            return Ok(());
+        }
+        status("fmi2SetReal")(self.instance.set_real(vrs, values))
+    }
+
+    fn get_reals(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), String> {
+        status("fmi2GetReal")(self.instance.get_real(vrs, values))
+    }
+
+    fn step(&mut self, time_s: f64, step_s: f64) -> Result<(), String> {
+        status("fmi2DoStep")(self.instance.do_step(time_s, step_s, true))
+    }
+
+    fn restart(&mut self) -> Result<(), String> {
+        status("fmi2Reset")(Common::reset(&mut self.instance))?;
+        self.initialize()
+    }
+}
