@@ -5,15 +5,12 @@ use std::path::PathBuf;
 
 #[derive(Debug, thiserror::Error)]
 pub enum FmuError {
-    #[error("FMU {}: cannot read it: {source}", fmu.display())]
-    Read {
-        fmu: PathBuf,
-        #[source]
-        source: std::io::Error,
-    },
+    /// (The reason is in the message, not a source: error chains would print it twice.)
+    #[error("FMU {}: cannot read it: {error}", fmu.display())]
+    Read { fmu: PathBuf, error: std::io::Error },
     #[error("FMU {}: not a readable FMU archive: {message}", fmu.display())]
     Archive { fmu: PathBuf, message: String },
-    #[error("FMU {}: FMI version {version} is not supported (2.0 and 3.0 are)", fmu.display())]
+    #[error("FMU {}: FMI version {version} is not supported (FMI 2.0 and 3.0 are)", fmu.display())]
     Version { fmu: PathBuf, version: String },
     #[error(
         "FMU {}: it has no co-simulation interface (model exchange only); a controller FMU must \

@@ -20,20 +20,8 @@ pub(crate) fn prepare(fmu: &Path, config: &FmuConfig) -> Result<(Plan, Open), Fm
             fmu: fmu.to_path_buf(),
         });
     };
-    let binary = import
-        .shared_lib_path(&cs.model_identifier)
-        .map_err(|e| FmuError::NoBinary {
-            fmu: fmu.to_path_buf(),
-            binary: e.to_string(),
-        })?;
-    if !import.archive_path().join(&binary).is_file() {
-        return Err(FmuError::NoBinary {
-            fmu: fmu.to_path_buf(),
-            binary: binary.display().to_string(),
-        });
-    }
-    let xml_path = import.archive_path().join("modelDescription.xml");
-    let xml = std::fs::read_to_string(&xml_path).map_err(|e| archive_error(fmu, e.into()))?;
+    super::check_binary(&import, fmu, &cs.model_identifier)?;
+    let xml = super::model_description_text(&import, fmu)?;
     let plan = model::from_fmi2(md, &xml).plan(config, fmu)?;
     let parameters = plan.parameters.clone();
     let path = fmu.to_path_buf();

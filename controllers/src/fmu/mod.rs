@@ -1,19 +1,21 @@
 //! A co-simulation FMU as the controller (`[controller] type = "fmu"`): the path for a
-//! controller that lives in Simulink, a Modelica tool or Python, exported to the FMI standard.
+//! controller that lives in Simulink, a Modelica tool or Python, exported to the FMI standard
+//! (2.0, or 3.0 in step mode with `Float64` variables).
 //!
 //! Each control tick at time `t`, with the control period `h`:
 //!
 //! ```text
-//! inputs  <- the mapped observation signals at t        (fmi2SetReal)
-//! step    from t over h                                   (fmi2DoStep)
-//! outputs -> the command held over [t, t + h)             (fmi2GetReal)
+//! inputs  <- the mapped observation signals at t        (fmi2SetReal / fmi3SetFloat64)
+//! step    from t over h                                   (fmi2DoStep / fmi3DoStep)
+//! outputs -> the command held over [t, t + h)             (fmi2GetReal / fmi3GetFloat64)
 //! ```
 //!
 //! so a discrete controller exported with sample time `h` computes its output from the
 //! measurements of the same tick, as the built-in controllers do. Parameters are set once,
 //! before initialisation. Only real variables are mapped; each must have the causality its key
 //! needs, and a unit, where the model description declares one, equal to (or defined like) the
-//! unit of the signal or command it is mapped to.
+//! unit of the signal or command it is mapped to. (The FMI crate reads an FMI 3.0 variable's
+//! unit from its declared type only; it refuses a `unit` attribute on the variable itself.)
 //!
 //! A failed FMI call during the run (a step that returns `Error`, an output that is not finite)
 //! stops the controller: it holds every cylinder from then on and reports the failure through
@@ -25,6 +27,7 @@
 mod config;
 mod error;
 mod fmi2;
+mod fmi3;
 mod link;
 mod model;
 mod signal;
@@ -61,14 +64,15 @@ impl FmuController {
     /// [`crate::ControllerConfig::validate`] (or use [`crate::ControllerConfig::build`]).
     pub fn open(config: &FmuConfig, base_dir: &Path) -> Result<Self, FmuError> {
         let fmu = base_dir.join(&config.fmu);
-        if let Err(source) = std::fs::metadata(&fmu) {
-            return Err(FmuError::Read { fmu, source });
+        if let Err(error) = std::fs::metadata(&fmu) {
+            return Err(FmuError::Read { fmu, error });
         }
         let version = fmi::import::peek_descr_path(&fmu)
             .map_err(|e| archive_error(&fmu, e))?
             .fmi_version;
         let (plan, open) = match version.split('.').next() {
             Some("2") => fmi2::prepare(&fmu, config)?,
+            Some("3") => fmi3::prepare(&fmu, config)?,
             _ => return Err(FmuError::Version { fmu, version }),
         };
         let input_vrs = plan.inputs.iter().map(|(vr, _)| *vr).collect();
@@ -185,6 +189,35 @@ impl Controller for FmuController {
     fn failure(&self) -> Option<String> {
         self.failure.clone()
     }
+}
+
+/// The platform binary must be in the archive (the FMI crate would only fail to load it).
+fn check_binary<I: fmi::traits::FmiImport>(
+    import: &I,
+    fmu: &Path,
+    model_identifier: &str,
+) -> Result<(), FmuError> {
+    let missing = |binary: String| FmuError::NoBinary {
+        fmu: fmu.to_path_buf(),
+        binary,
+    };
+    let binary = import
+        .shared_lib_path(model_identifier)
+        .map_err(|e| missing(e.to_string()))?;
+    if import.archive_path().join(&binary).is_file() {
+        Ok(())
+    } else {
+        Err(missing(binary.display().to_string()))
+    }
+}
+
+/// The unpacked `modelDescription.xml`, for what the FMI crate's schema does not keep.
+fn model_description_text<I: fmi::traits::FmiImport>(
+    import: &I,
+    fmu: &Path,
+) -> Result<String, FmuError> {
+    let path = import.archive_path().join("modelDescription.xml");
+    std::fs::read_to_string(path).map_err(|e| archive_error(fmu, e.into()))
 }
 
 /// An error of the FMI crate while unpacking the FMU or reading its model description (the

@@ -83,7 +83,7 @@ impl Description {
         }
         for (i, o) in config.outputs.iter().enumerate() {
             let key = format!("outputs[{i}].variable");
-            let what = format!("{:?}", o.drive);
+            let what = format!("the drive {}", o.drive.name());
             let v = self.check(
                 fmu,
                 &key,
@@ -185,6 +185,24 @@ pub(crate) fn fmi2_variable_units(xml: &str) -> BTreeMap<String, String> {
     out
 }
 
+/// A unit definition from its base unit's exponents of m, s and rad, the other exponents,
+/// factor and offset, each as the model description gives it (absent: 0, or 1 for the factor).
+pub(crate) type BaseUnit = ([Option<i32>; 3], [Option<i32>; 5], Option<f64>, Option<f64>);
+
+pub(crate) fn unit_definition(name: &str, base: Option<BaseUnit>) -> UnitDefinition {
+    UnitDefinition {
+        name: name.to_string(),
+        base: base.map(|(msr, others, factor, offset)| {
+            (
+                msr.map(|e| e.unwrap_or(0)),
+                others.iter().any(|e| e.unwrap_or(0) != 0),
+                factor.unwrap_or(1.0),
+                offset.unwrap_or(0.0),
+            )
+        }),
+    }
+}
+
 /// The FMI 2.0 model description as the mapping needs it; `xml` is its text, for the units.
 pub(crate) fn from_fmi2(md: &fmi::fmi2::schema::Fmi2ModelDescription, xml: &str) -> Description {
     use fmi::fmi2::schema::{ScalarVariableElement, SimpleTypeElement};
@@ -235,20 +253,126 @@ pub(crate) fn from_fmi2(md: &fmi::fmi2::schema::Fmi2ModelDescription, xml: &str)
         .unit_definitions
         .iter()
         .flat_map(|d| &d.units)
-        .map(|u| UnitDefinition {
-            name: u.name.clone(),
-            base: u.base_unit.as_ref().map(|b| {
-                let others = [b.kg, b.a, b.k, b.mol, b.cd]
-                    .iter()
-                    .any(|e| e.unwrap_or(0) != 0);
-                (
-                    [b.m.unwrap_or(0), b.s.unwrap_or(0), b.rad.unwrap_or(0)],
-                    others,
-                    b.factor.unwrap_or(1.0),
-                    b.offset.unwrap_or(0.0),
-                )
-            }),
+        .map(|u| {
+            let base = u.base_unit.as_ref().map(|b| {
+                let others = [b.kg, b.a, b.k, b.mol, b.cd];
+                ([b.m, b.s, b.rad], others, b.factor, b.offset)
+            });
+            unit_definition(&u.name, base)
         })
         .collect();
     Description { variables, units }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fmu::FmuDrive;
+
+    fn description() -> Description {
+        let variable = |name: &str, vr, causality: &str, unit: Option<&str>| Variable {
+            name: name.into(),
+            value_reference: vr,
+            causality: causality.into(),
+            variability: "discrete".into(),
+            non_real: None,
+            unit: unit.map(String::from),
+        };
+        Description {
+            variables: vec![
+                variable("lean", 0, "input", Some("deg")),
+                variable("u", 1, "output", Some("metre_per_second")),
+                variable("v", 2, "output", Some("km/h")),
+            ],
+            units: vec![
+                unit_definition(
+                    "metre_per_second",
+                    Some(([Some(1), Some(-1), None], [None; 5], None, None)),
+                ),
+                unit_definition(
+                    "km/h",
+                    Some(([Some(1), Some(-1), None], [None; 5], Some(1.0 / 3.6), None)),
+                ),
+                unit_definition(
+                    "deg",
+                    Some(([None, None, Some(1)], [None; 5], Some(0.0174), None)),
+                ),
+            ],
+        }
+    }
+
+    /// A unit matches by name, or by a definition with the same base unit and no scaling.
+    #[test]
+    fn units_match_by_name_or_by_an_unscaled_definition() {
+        let d = description();
+        assert!(d.unit_matches("m/s", Unit::MetrePerSecond));
+        assert!(d.unit_matches("metre_per_second", Unit::MetrePerSecond));
+        assert!(!d.unit_matches("metre_per_second", Unit::Metre));
+        assert!(!d.unit_matches("km/h", Unit::MetrePerSecond), "scaled");
+        assert!(!d.unit_matches("deg", Unit::Radian), "scaled");
+        assert!(d.unit_matches("", Unit::One));
+        assert!(!d.unit_matches("furlong", Unit::Metre), "undefined");
+    }
+
+    #[test]
+    fn the_plan_resolves_value_references_in_the_configuration_order() {
+        let config = FmuConfig {
+            fmu: "x.fmu".into(),
+            outputs: vec![super::super::FmuOutput {
+                variable: "u".into(),
+                drive: FmuDrive::SpeedLimitMS,
+                groups: vec![],
+                cylinders: vec![],
+            }],
+            ..FmuConfig::default()
+        };
+        let plan = description()
+            .plan(&config, Path::new("x.fmu"))
+            .expect("plan");
+        assert_eq!(plan.outputs, vec![1]);
+        let mut lean = config.clone();
+        lean.inputs.insert(
+            "lean".into(),
+            Signal::try_from("front.roll_rad".to_string()).expect("signal"),
+        );
+        let e = description()
+            .plan(&lean, Path::new("x.fmu"))
+            .expect_err("degrees")
+            .to_string();
+        assert!(
+            e.contains("controller.inputs.lean") && e.contains("unit is `deg`"),
+            "{e}"
+        );
+    }
+
+    /// The variable's own `unit` attribute, which the FMI crate's FMI 2.0 schema drops.
+    #[test]
+    fn fmi2_units_are_read_from_the_variables_real_element() {
+        let xml = r#"<fmiModelDescription><TypeDefinitions><SimpleType name="T"><Real unit="N"/>
+            </SimpleType></TypeDefinitions><ModelVariables>
+            <ScalarVariable name="a" valueReference="0"><Real unit="m/s"/></ScalarVariable>
+            <ScalarVariable name="b" valueReference="1"><Real declaredType="T"/></ScalarVariable>
+            </ModelVariables></fmiModelDescription>"#;
+        let units = fmi2_variable_units(xml);
+        assert_eq!(units.get("a").map(String::as_str), Some("m/s"));
+        assert_eq!(units.get("b"), None);
+    }
+
+    /// The FMI crate's FMI 3.0 reader refuses a `unit` attribute on a variable: FMI 3.0 units
+    /// are read from declared types only (scenarios/README.md says so). If this starts to
+    /// parse, the crate has learned the attribute and `fmi3::description` should read it.
+    #[test]
+    fn the_fmi3_reader_refuses_a_unit_on_the_variable() {
+        use fmi::schema::traits::FmiModelDescription;
+        let xml = |attr: &str| {
+            format!(
+                r#"<fmiModelDescription fmiVersion="3.0" modelName="m" instantiationToken="t">
+                <ModelVariables><Float64 name="x" valueReference="0" causality="input" {attr}
+                start="0"/></ModelVariables></fmiModelDescription>"#
+            )
+        };
+        let parse = |attr: &str| fmi::fmi3::schema::Fmi3ModelDescription::deserialize(&xml(attr));
+        assert!(parse("").is_ok());
+        assert!(parse("unit=\"m\"").is_err());
+    }
 }
