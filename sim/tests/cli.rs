@@ -549,3 +549,32 @@ fn a_bad_sweep_file_exits_2_naming_file_and_key() {
     );
     assert!(!out.exists(), "nothing written for a sweep that cannot run");
 }
+
+/// A scenario whose FMU is not there (the example before its FMU is built, here pointed at a
+/// file that does not exist) exits 2 naming the scenario file, the FMU and the problem.
+#[test]
+fn a_missing_controller_fmu_exits_2_naming_the_scenario_and_the_fmu() {
+    let scenario = repo("scenarios/examples/drive_turn_fmu_pid.toml");
+    let out = std::env::temp_dir().join(format!("cli_fmu_missing_{}", std::process::id()));
+    let out = out.to_string_lossy().into_owned();
+    let o = chassis_sim(&[
+        "run",
+        &scenario,
+        "--out",
+        &out,
+        "--set",
+        "controller.fmu=no_such_controller.fmu",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let e = stderr(&o);
+    for part in [
+        "drive_turn_fmu_pid.toml",
+        "[controller]",
+        "no_such_controller.fmu",
+        "cannot read it",
+    ] {
+        assert!(e.contains(part), "`{part}` missing from: {e}");
+    }
+    assert!(!e.contains("panicked"), "{e}");
+    let _ = std::fs::remove_dir_all(out);
+}

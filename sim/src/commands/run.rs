@@ -47,10 +47,13 @@ pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
         .as_ref()
         .and_then(|p| p.parent().map(PathBuf::from))
         .unwrap_or_else(|| PathBuf::from("."));
-    let controller = scenario
-        .controller
-        .build(&base)
-        .context("building the controller")?;
+    let controller = scenario.controller.build(&base).with_context(|| {
+        let file = args
+            .scenario
+            .as_deref()
+            .unwrap_or(std::path::Path::new("(built in)"));
+        format!("{}: [controller]", file.display())
+    })?;
     let targets = sim::visual::Targets {
         rrd: args.rrd.clone(),
         spawn: args.spawn,

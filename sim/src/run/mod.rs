@@ -168,6 +168,10 @@ pub fn run_observed(
                 &m,
                 scenario.timing.control_period_s,
             ));
+            if let Some(why) = controller.failure() {
+                failure = Some(format!("the controller failed at t = {t:.4} s: {why}"));
+                break;
+            }
         }
         let (target_speed, target_art, tilt) = targets(scenario, &w, t, &command);
         w.set_gravity_tilt(tilt);

@@ -190,6 +190,7 @@ pub const FILE_KEYS: &[&str] = &[
     "chassis",
     "terrain.source.file",
     "controller.rule_base",
+    "controller.fmu",
     "expect.golden.file",
 ];
 

@@ -219,6 +219,12 @@ impl Scenario {
                 Err(m) => problems.push(Problem::new("controller.rule_base", m)),
             }
         }
+        if let ControllerConfig::Fmu(f) = &mut self.controller {
+            match layering::resolve_path(&f.fmu, base_dir) {
+                Ok(p) => f.fmu = p,
+                Err(m) => problems.push(Problem::new("controller.fmu", m)),
+            }
+        }
         if let Some(g) = self.expect.as_mut().and_then(|e| e.golden.as_mut()) {
             match layering::resolve_path(&g.file, base_dir) {
                 Ok(p) => g.file = p,

@@ -300,6 +300,9 @@ pub fn fingerprint(sweep: &Sweep, cases: &[Case]) -> Result<String, SweepRunErro
             if let crate::scenario::ControllerConfig::Fuzzy(f) = &s.controller {
                 files.insert(f.rule_base.clone());
             }
+            if let crate::scenario::ControllerConfig::Fmu(f) = &s.controller {
+                files.insert(f.fmu.clone());
+            }
         }
     }
     let mut contents: Vec<u64> = Vec::new();
