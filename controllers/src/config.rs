@@ -153,7 +153,7 @@ fn pid_problems(c: &PidConfig, prefix: &str) -> Vec<Problem> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     #![allow(clippy::unwrap_used)]
 
     use super::*;
@@ -164,11 +164,11 @@ mod tests {
     /// Scenario files nest the table as `[controller]`.
     #[derive(Debug, Deserialize, Serialize)]
     #[serde(deny_unknown_fields)]
-    struct Scenario {
-        controller: ControllerConfig,
+    pub(crate) struct Scenario {
+        pub(crate) controller: ControllerConfig,
     }
 
-    fn parse(text: &str) -> Result<ControllerConfig, String> {
+    pub(crate) fn parse(text: &str) -> Result<ControllerConfig, String> {
         toml::from_str::<Scenario>(text)
             .map(|s| s.controller)
             .map_err(|e| e.to_string())

@@ -209,18 +209,7 @@ mod tests {
 
     use super::*;
     use crate::ControllerConfig;
-
-    #[derive(Debug, Serialize, Deserialize)]
-    #[serde(deny_unknown_fields)]
-    struct Scenario {
-        controller: ControllerConfig,
-    }
-
-    fn parse(text: &str) -> Result<ControllerConfig, String> {
-        toml::from_str::<Scenario>(text)
-            .map(|s| s.controller)
-            .map_err(|e| e.to_string())
-    }
+    use crate::config::tests::{Scenario, parse};
 
     const PID_FMU: &str = r#"
         [controller]

@@ -1,7 +1,7 @@
 //! FMI 2.0 co-simulation FMUs through the `fmi` crate.
 
 use super::error::FmuError;
-use super::link::{Open, Slave};
+use super::link::{Open, Slave, open_with};
 use super::model::{self, Plan};
 use super::{FmuConfig, archive_error};
 use fmi::fmi2::import::Fmi2Import;
@@ -15,39 +15,23 @@ use std::path::Path;
 pub(crate) fn prepare(fmu: &Path, config: &FmuConfig) -> Result<(Plan, Open), FmuError> {
     let import: Fmi2Import = fmi::import::from_path(fmu).map_err(|e| archive_error(fmu, e))?;
     let md = import.model_description();
-    let Some(cs) = &md.co_simulation else {
-        return Err(FmuError::NotCoSimulation {
-            fmu: fmu.to_path_buf(),
-        });
-    };
-    super::check_binary(&import, fmu, &cs.model_identifier)?;
+    let id = md
+        .co_simulation
+        .as_ref()
+        .map(|cs| cs.model_identifier.as_str());
+    super::check_co_simulation(&import, fmu, id)?;
     let xml = super::model_description_text(&import, fmu)?;
     let plan = model::from_fmi2(md, &xml).plan(config, fmu)?;
     let parameters = plan.parameters.clone();
-    let path = fmu.to_path_buf();
-    let open: Open = Box::new(move || {
-        let call = |call: &'static str| {
-            let fmu = path.clone();
-            move |e: fmi::Error| FmuError::Call {
-                fmu,
-                call,
-                message: e.to_string(),
-            }
-        };
+    let open = open_with(fmu, "fmi2Instantiate", move || {
         let instance = import
             .instantiate_cs("controller", false, false)
-            .map_err(call("fmi2Instantiate"))?;
-        let mut slave = Fmi2Slave {
+            .map_err(|e| e.to_string())?;
+        Ok(Fmi2Slave {
             instance,
             parameters,
             _import: import,
-        };
-        slave.initialize().map_err(|message| FmuError::Call {
-            fmu: path.clone(),
-            call: "initialising",
-            message,
-        })?;
-        Ok(Box::new(slave) as Box<dyn Slave>)
+        })
     });
     Ok((plan, open))
 }
@@ -68,8 +52,7 @@ fn status(call: &'static str) -> impl Fn(Result<Fmi2Res, Fmi2Error>) -> Result<(
     }
 }
 
-impl Fmi2Slave {
-    /// Parameters, then the experiment from t = 0 with no stop time, then initialisation.
+impl Slave for Fmi2Slave {
     fn initialize(&mut self) -> Result<(), String> {
         let (vrs, values): (Vec<u32>, Vec<f64>) = self.parameters.iter().copied().unzip();
         if !vrs.is_empty() {
@@ -86,9 +69,7 @@ impl Fmi2Slave {
         ))?;
         status("fmi2ExitInitializationMode")(Common::exit_initialization_mode(&mut self.instance))
     }
-}
 
-impl Slave for Fmi2Slave {
     fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), String> {
         if vrs.is_empty() {
             return Ok(());
@@ -104,8 +85,7 @@ impl Slave for Fmi2Slave {
         status("fmi2DoStep")(self.instance.do_step(time_s, step_s, true))
     }
 
-    fn restart(&mut self) -> Result<(), String> {
-        status("fmi2Reset")(Common::reset(&mut self.instance))?;
-        self.initialize()
+    fn reset(&mut self) -> Result<(), String> {
+        status("fmi2Reset")(Common::reset(&mut self.instance))
     }
 }

@@ -2,7 +2,7 @@
 //! mode, no early return).
 
 use super::error::FmuError;
-use super::link::{Open, Slave};
+use super::link::{Open, Slave, open_with};
 use super::model::{self, Description, Plan, Variable};
 use super::{FmuConfig, archive_error};
 use fmi::fmi3::import::Fmi3Import;
@@ -16,34 +16,22 @@ use std::path::Path;
 pub(crate) fn prepare(fmu: &Path, config: &FmuConfig) -> Result<(Plan, Open), FmuError> {
     let import: Fmi3Import = fmi::import::from_path(fmu).map_err(|e| archive_error(fmu, e))?;
     let md = import.model_description();
-    let Some(cs) = &md.co_simulation else {
-        return Err(FmuError::NotCoSimulation {
-            fmu: fmu.to_path_buf(),
-        });
-    };
-    super::check_binary(&import, fmu, &cs.model_identifier)?;
+    let id = md
+        .co_simulation
+        .as_ref()
+        .map(|cs| cs.model_identifier.as_str());
+    super::check_co_simulation(&import, fmu, id)?;
     let plan = description(md).plan(config, fmu)?;
     let parameters = plan.parameters.clone();
-    let path = fmu.to_path_buf();
-    let open: Open = Box::new(move || {
+    let open = open_with(fmu, "fmi3InstantiateCoSimulation", move || {
         let instance = import
             .instantiate_cs("controller", false, false, false, false, &[])
-            .map_err(|e| FmuError::Call {
-                fmu: path.clone(),
-                call: "fmi3InstantiateCoSimulation",
-                message: e.to_string(),
-            })?;
-        let mut slave = Fmi3Slave {
+            .map_err(|e| e.to_string())?;
+        Ok(Fmi3Slave {
             instance,
             parameters,
             _import: import,
-        };
-        slave.initialize().map_err(|message| FmuError::Call {
-            fmu: path.clone(),
-            call: "initialising",
-            message,
-        })?;
-        Ok(Box::new(slave) as Box<dyn Slave>)
+        })
     });
     Ok((plan, open))
 }
@@ -82,18 +70,7 @@ fn description(md: &Fmi3ModelDescription) -> Description {
             }
         })
         .collect();
-    let units = md
-        .unit_definitions
-        .iter()
-        .flat_map(|d| &d.units)
-        .map(|u| {
-            let base = u.base_unit.as_ref().map(|b| {
-                let others = [b.kg, b.a, b.k, b.mol, b.cd];
-                ([b.m, b.s, b.rad], others, b.factor, b.offset)
-            });
-            model::unit_definition(&u.name, base)
-        })
-        .collect();
+    let units = model::unit_definitions!(md);
     Description { variables, units }
 }
 
@@ -108,7 +85,7 @@ fn status(call: &'static str) -> impl Fn(Result<Fmi3Res, Fmi3Error>) -> Result<(
     move |r| r.map(|_| ()).map_err(|e| format!("{call} returned {e}"))
 }
 
-impl Fmi3Slave {
+impl Slave for Fmi3Slave {
     fn initialize(&mut self) -> Result<(), String> {
         let (vrs, values): (Vec<u32>, Vec<f64>) = self.parameters.iter().copied().unzip();
         if !vrs.is_empty() {
@@ -122,9 +99,7 @@ impl Fmi3Slave {
         ))?;
         status("fmi3ExitInitializationMode")(Common::exit_initialization_mode(&mut self.instance))
     }
-}
 
-impl Slave for Fmi3Slave {
     fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), String> {
         if vrs.is_empty() {
             return Ok(());
@@ -153,8 +128,7 @@ impl Slave for Fmi3Slave {
         Ok(())
     }
 
-    fn restart(&mut self) -> Result<(), String> {
-        status("fmi3Reset")(Common::reset(&mut self.instance))?;
-        self.initialize()
+    fn reset(&mut self) -> Result<(), String> {
+        status("fmi3Reset")(Common::reset(&mut self.instance))
     }
 }

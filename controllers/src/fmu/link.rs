@@ -15,15 +15,44 @@ use std::thread::JoinHandle;
 /// The calls the controller makes on an initialised co-simulation instance, whatever its FMI
 /// version. An error is the message to report: the FMI call and the status it returned.
 pub(crate) trait Slave {
+    /// From instantiated to stepping: the parameters, then initialisation from t = 0 with no
+    /// stop time.
+    fn initialize(&mut self) -> Result<(), String>;
     fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), String>;
     fn get_reals(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), String>;
     fn step(&mut self, time_s: f64, step_s: f64) -> Result<(), String>;
-    /// Back to the state after instantiation, then parameters and initialisation again.
-    fn restart(&mut self) -> Result<(), String>;
+    /// Back to the state after instantiation.
+    fn reset(&mut self) -> Result<(), String>;
+
+    /// Reset, then initialise again.
+    fn restart(&mut self) -> Result<(), String> {
+        self.reset()?;
+        self.initialize()
+    }
 }
 
 /// Opens the FMU and returns an initialised instance; runs on the instance's thread.
 pub(crate) type Open = Box<dyn FnOnce() -> Result<Box<dyn Slave>, FmuError> + Send>;
+
+/// The [`Open`] that instantiates with `instantiate` (the FMI call it makes is `call`) and
+/// initialises the instance.
+pub(crate) fn open_with<S, F>(fmu: &Path, call: &'static str, instantiate: F) -> Open
+where
+    S: Slave + 'static,
+    F: FnOnce() -> Result<S, String> + Send + 'static,
+{
+    let fmu = fmu.to_path_buf();
+    Box::new(move || {
+        let error = |call, message| FmuError::Call {
+            fmu: fmu.clone(),
+            call,
+            message,
+        };
+        let mut slave = instantiate().map_err(|m| error(call, m))?;
+        slave.initialize().map_err(|m| error("initialising", m))?;
+        Ok(Box::new(slave) as Box<dyn Slave>)
+    })
+}
 
 enum Request {
     Step {

@@ -191,12 +191,18 @@ impl Controller for FmuController {
     }
 }
 
-/// The platform binary must be in the archive (the FMI crate would only fail to load it).
-fn check_binary<I: fmi::traits::FmiImport>(
+/// The FMU must have a co-simulation interface (its model identifier, if it has one), and its
+/// platform binary must be in the archive (the FMI crate would only fail to load it).
+fn check_co_simulation<I: fmi::traits::FmiImport>(
     import: &I,
     fmu: &Path,
-    model_identifier: &str,
+    model_identifier: Option<&str>,
 ) -> Result<(), FmuError> {
+    let Some(model_identifier) = model_identifier else {
+        return Err(FmuError::NotCoSimulation {
+            fmu: fmu.to_path_buf(),
+        });
+    };
     let missing = |binary: String| FmuError::NoBinary {
         fmu: fmu.to_path_buf(),
         binary,

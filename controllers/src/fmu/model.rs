@@ -185,6 +185,25 @@ pub(crate) fn fmi2_variable_units(xml: &str) -> BTreeMap<String, String> {
     out
 }
 
+/// The unit definitions of an FMI 2.0 or 3.0 model description (the same fields in types of
+/// their own), as [`UnitDefinition`]s.
+macro_rules! unit_definitions {
+    ($md:expr) => {
+        $md.unit_definitions
+            .iter()
+            .flat_map(|d| &d.units)
+            .map(|u| {
+                let base = u.base_unit.as_ref().map(|b| {
+                    let others = [b.kg, b.a, b.k, b.mol, b.cd];
+                    ([b.m, b.s, b.rad], others, b.factor, b.offset)
+                });
+                $crate::fmu::model::unit_definition(&u.name, base)
+            })
+            .collect::<Vec<_>>()
+    };
+}
+pub(crate) use unit_definitions;
+
 /// A unit definition from its base unit's exponents of m, s and rad, the other exponents,
 /// factor and offset, each as the model description gives it (absent: 0, or 1 for the factor).
 pub(crate) type BaseUnit = ([Option<i32>; 3], [Option<i32>; 5], Option<f64>, Option<f64>);
@@ -249,18 +268,7 @@ pub(crate) fn from_fmi2(md: &fmi::fmi2::schema::Fmi2ModelDescription, xml: &str)
             }
         })
         .collect();
-    let units = md
-        .unit_definitions
-        .iter()
-        .flat_map(|d| &d.units)
-        .map(|u| {
-            let base = u.base_unit.as_ref().map(|b| {
-                let others = [b.kg, b.a, b.k, b.mol, b.cd];
-                ([b.m, b.s, b.rad], others, b.factor, b.offset)
-            });
-            unit_definition(&u.name, base)
-        })
-        .collect();
+    let units = unit_definitions!(md);
     Description { variables, units }
 }
 
