@@ -9,8 +9,8 @@
 //!
 //! Scenarios choose a controller with [`ControllerConfig`] (`[controller] type = "none" |
 //! "pid" | "fuzzy" | "fmu"`); library users can pass any type implementing [`Controller`]
-//! (`sim/examples/roll_levelling` is one). [`fmu`] runs a co-simulation FMU (FMI 2.0 or 3.0) exported
-//! from Simulink, a Modelica tool or Python as the controller.
+//! (`sim/examples/roll_levelling` is one). [`fmu`] runs a co-simulation FMU (FMI 2.0 or 3.0),
+//! exported from Simulink, a Modelica tool or Python, as the controller.
 //!
 //! # Sign convention
 //!

@@ -5,10 +5,10 @@
 //! cargo run --release -p sim --example roll_levelling [-- SCENARIO [KEY=VALUE ...]]
 //! ```
 //!
-//! Without arguments it runs the paper's 30° case at 9 m/s (`scenarios/paper/
-//! drive_turn_30deg_9ms.toml`) for its first 10 s (the turn starts at 8 s); the optional `KEY=VALUE` pairs are the
-//! scenario overrides of `chassis-sim run --set`. The run's files go to
-//! `out/roll_levelling/`.
+//! Without arguments it runs the paper's 30° case at 9 m/s
+//! (`scenarios/paper/drive_turn_30deg_9ms.toml`) for its first 10 s (the turn starts at 8 s).
+//! The optional `KEY=VALUE` pairs are the scenario overrides of `chassis-sim run --set`. The
+//! run's files go to `out/roll_levelling/`.
 
 mod law;
 
