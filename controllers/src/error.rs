@@ -1,5 +1,6 @@
-//! What can be wrong with a controller: its configuration, or its rule base.
+//! What can be wrong with a controller: its configuration, its rule base, or its FMU.
 
+use crate::fmu::FmuError;
 use crate::fuzzy::FisError;
 
 /// One thing wrong with a controller configuration: the key path and what is wrong there (the
@@ -14,6 +15,9 @@ pub enum ControllerError {
     /// The rule base could not be read; the error names the file.
     #[error(transparent)]
     RuleBase(#[from] FisError),
+    /// The FMU could not be opened or does not fit the mapping; the error names the FMU.
+    #[error(transparent)]
+    Fmu(#[from] FmuError),
 }
 
 impl ControllerError {
@@ -21,7 +25,7 @@ impl ControllerError {
     pub fn problems(&self) -> &[Problem] {
         match self {
             ControllerError::Invalid(p) => p,
-            ControllerError::RuleBase(_) => &[],
+            ControllerError::RuleBase(_) | ControllerError::Fmu(_) => &[],
         }
     }
 }

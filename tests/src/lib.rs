@@ -1,5 +1,8 @@
 //! What the workspace's integration tests share: paths in the repository, fresh scratch folders,
-//! a scenario run headless into a folder, and its time series read back.
+//! a scenario run headless into a folder, and its time series read back; [`fmu`] builds the
+//! controller FMUs of `assets/fmu/` from C for the tests and the examples.
+
+pub mod fmu;
 
 use chassis_model::Chassis;
 use sim::metrics::Summary;

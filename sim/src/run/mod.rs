@@ -124,7 +124,9 @@ pub fn run_observed(
             break;
         }
         let t = k as f64 * model.clock.dt;
-        control::tick(&model, &mut state, k, t);
+        if control::tick(&model, &mut state, k, t).is_break() {
+            break;
+        }
         actuate::actuate(&model, &mut state, t);
         if physics::step(&model, &mut state, k, t).is_break() {
             break;

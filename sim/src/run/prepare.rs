@@ -39,8 +39,10 @@ pub enum PrepareError {
         chassis: String,
         problems: Vec<Problem>,
     },
-    #[error("building the controller")]
+    /// The scenario's controller could not be built; `file` is the scenario's.
+    #[error("{file}: [controller]")]
     Controller {
+        file: String,
         #[source]
         source: ControllerError,
     },
@@ -81,7 +83,10 @@ impl Prepared {
         let controller = scenario
             .controller
             .build(base)
-            .map_err(|source| PrepareError::Controller { source })?;
+            .map_err(|source| PrepareError::Controller {
+                file: file.map_or("(built in)".into(), |f| f.display().to_string()),
+                source,
+            })?;
         Ok(Self {
             scenario,
             chassis,

@@ -143,7 +143,7 @@ fn problem(file: &Path, e: &PrepareError) -> String {
             let list: Vec<String> = problems.iter().map(|p| format!("{file}: {p}")).collect();
             format!("does not fit the chassis {chassis}: {}", list.join("; "))
         }
-        PrepareError::Controller { source } => format!("{file}: the controller: {source}"),
+        PrepareError::Controller { source, .. } => format!("{file}: the controller: {source}"),
     }
 }
 

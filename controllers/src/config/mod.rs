@@ -1,7 +1,8 @@
-//! Choosing a controller in a scenario: `[controller] type = "none" | "pid" | "fuzzy"`.
+//! Choosing a controller in a scenario: `[controller] type = "none" | "pid" | "fuzzy" | "fmu"`.
 
 use crate::Controller;
 use crate::error::{ControllerError, Problem};
+use crate::fmu::{FmuConfig, FmuController};
 use crate::fuzzy::Fis;
 use crate::fuzzy_controller::{FuzzyConfig, FuzzyController};
 use crate::none::NoControl;
@@ -19,6 +20,8 @@ pub enum ControllerConfig {
     None {},
     Pid(PidConfig),
     Fuzzy(FuzzyConfig),
+    /// A co-simulation FMU ([`crate::fmu`]).
+    Fmu(FmuConfig),
 }
 
 impl Default for ControllerConfig {
@@ -39,11 +42,12 @@ impl ControllerConfig {
             ControllerConfig::None {} => Vec::new(),
             ControllerConfig::Pid(c) => pid_problems(c, prefix),
             ControllerConfig::Fuzzy(c) => c.problems(prefix),
+            ControllerConfig::Fmu(c) => c.problems(prefix),
         }
     }
 
-    /// Validates, loads the rule base (relative to `base_dir`, the scenario file's folder) and
-    /// builds the controller in its reset state.
+    /// Validates, loads the rule base or the FMU (relative to `base_dir`, the scenario file's
+    /// folder) and builds the controller in its reset state.
     pub fn build(&self, base_dir: &Path) -> Result<Box<dyn Controller + Send>, ControllerError> {
         let problems = self.validate();
         if !problems.is_empty() {
@@ -56,6 +60,7 @@ impl ControllerConfig {
                 let fis = Fis::load(base_dir.join(&c.rule_base))?;
                 Box::new(FuzzyController::new(c.clone(), fis)?)
             }
+            ControllerConfig::Fmu(c) => Box::new(FmuController::open(c, base_dir)?),
         })
     }
 }
@@ -122,7 +127,7 @@ fn pid_problems(c: &PidConfig, prefix: &str) -> Vec<Problem> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     #![allow(clippy::unwrap_used)]
 
     use super::*;
@@ -133,11 +138,11 @@ mod tests {
     /// Scenario files nest the table as `[controller]`.
     #[derive(Debug, Deserialize, Serialize)]
     #[serde(deny_unknown_fields)]
-    struct Scenario {
-        controller: ControllerConfig,
+    pub(crate) struct Scenario {
+        pub(crate) controller: ControllerConfig,
     }
 
-    fn parse(text: &str) -> Result<ControllerConfig, String> {
+    pub(crate) fn parse(text: &str) -> Result<ControllerConfig, String> {
         toml::from_str::<Scenario>(text)
             .map(|s| s.controller)
             .map_err(|e| e.to_string())
@@ -318,3 +323,6 @@ mod tests {
         assert_eq!(pid.name(), "pid");
     }
 }
+
+#[cfg(test)]
+mod fmu_tests;
