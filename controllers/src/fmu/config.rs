@@ -3,7 +3,7 @@
 
 use super::signal::{Signal, Unit};
 use crate::boundary::{CylinderId, LegKind};
-use crate::error::Problem;
+use chassis_model::Problem;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -202,4 +202,3 @@ impl FmuConfig {
         out
     }
 }
-

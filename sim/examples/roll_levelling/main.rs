@@ -23,7 +23,11 @@ pub const MAX_RATE_M_S: f64 = 0.05;
 
 /// Runs `scenario` (a file, with `--set`-style overrides) under the roll-levelling law and
 /// returns its summary.
-fn run(scenario: &Path, overrides: &[String], out: &Path) -> Result<sim::metrics::Summary, Box<dyn Error>> {
+fn run(
+    scenario: &Path,
+    overrides: &[String],
+    out: &Path,
+) -> Result<sim::metrics::Summary, Box<dyn Error>> {
     let scenario = Scenario::load(scenario, overrides)?;
     let chassis = match &scenario.chassis {
         Some(path) => Chassis::load(path)?,

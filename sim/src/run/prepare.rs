@@ -80,13 +80,14 @@ impl Prepared {
                 problems,
             })?;
         let base = file.and_then(Path::parent).unwrap_or(Path::new("."));
-        let controller = scenario
-            .controller
-            .build(base)
-            .map_err(|source| PrepareError::Controller {
-                file: file.map_or("(built in)".into(), |f| f.display().to_string()),
-                source,
-            })?;
+        let controller =
+            scenario
+                .controller
+                .build(base)
+                .map_err(|source| PrepareError::Controller {
+                    file: file.map_or("(built in)".into(), |f| f.display().to_string()),
+                    source,
+                })?;
         Ok(Self {
             scenario,
             chassis,
