@@ -162,16 +162,16 @@ const DISCUSSION: &str = "\
   turn at 25..30° articulation is much tighter (r ≈ 2.8..3.4 m at the CM) than one that gives
   8.3 m/s. The ordering agrees: a higher speed or a larger articulation rolls over sooner.
 - **Control delays the rollover, it does not prevent it.** PID and fuzzy levelling keep the
-  machine up some seconds longer than open loop at 9 m/s (table above), but a 9 m/s turn is more than three times
-  this model's critical speed, beyond what levelling the frames by a few degrees can recover. The
-  paper's positive minimum indices (0.37, 0.21) describe a machine within its stability margin;
-  the comparison of PID against fuzzy (2-3 %) is not meaningful here while both roll over.
+  machine up some seconds longer than open loop at 9 m/s (table above), but a 9 m/s turn is
+  more than three times this model's critical speed, beyond what levelling the frames by a few
+  degrees can recover. The paper's positive minimum indices (0.37, 0.21) describe a machine
+  within its stability margin; the comparison of PID against fuzzy (2-3 %) is not meaningful
+  here while both roll over.
 - **The minimum indices** are taken up to the rollover (past it the index of a machine on its
   side describes nothing). The paper's −0.2 at 25° and 9 m/s, a case that rolls over in both
-  models, compares with ours in the table above. Values far below −1 (a frame's index as the
-  machine goes over) come from the
-  last logged steps as the machine goes over, where tan γ runs off as γ passes 90°; the plots
-  clip them.
+  models, compares with ours in the table above. Values far below −1 (a frame's index) come
+  from the last logged steps as the machine goes over, where tan γ runs off as γ passes 90°;
+  the plots clip them.
 - **Cylinder lengths** under control span a much wider range than the paper's 58.5..61.8 cm,
   the same in all four controlled runs: within the first two seconds the controllers drive
   the cylinders to their stroke ends (chassis file: rear 50.4..65.4 cm, front 53.6..65.6 cm,
