@@ -40,9 +40,13 @@ EOF
   while read -r file hash; do
     if [ "$hash" = RUN ]; then
       local run="$dir/runs/$(echo "$file" | tr '/.' '__')"
-      "$bin" run "$file" --out "$run" </dev/null >/dev/null 2>&1 || true
-      python3 -c 'import json,sys; print(sys.argv[2], json.load(open(sys.argv[1]))["result_hash"])' \
-        "$run/summary.json" "$file"
+      # A run that cannot start (the FMU example before its FMU is built) is listed as such.
+      if "$bin" run "$file" --out "$run" </dev/null >/dev/null 2>&1 || [ -f "$run/summary.json" ]; then
+        python3 -c 'import json,sys; print(sys.argv[2], json.load(open(sys.argv[1]))["result_hash"])' \
+          "$run/summary.json" "$file"
+      else
+        echo "$file not-run"
+      fi
     else
       echo "$file $hash"
     fi

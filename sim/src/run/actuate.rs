@@ -64,7 +64,13 @@ pub(super) fn apply(
 ) {
     w.set_gravity_tilt(tilt_rad);
     w.drive_wheels(&m.contact, speed_m_s, m.clock.dt);
-    actuate::set_articulation(&mut w.physics, &w.vehicle, &m.contact, articulation_rad);
+    actuate::set_articulation(
+        &mut w.physics,
+        &w.vehicle,
+        &m.contact,
+        &w.joints,
+        articulation_rad,
+    );
     w.actuate_cylinders(command, m.clock.dt);
 }
 
@@ -144,13 +150,12 @@ impl World<'_> {
     /// the cylinder's stiffness and force bound turned into the hinge's through the mounting
     /// triangle's lever arm at the present swing, its rest length into a rest swing.
     pub fn actuate_cylinders(&mut self, command: &Command, dt: f64) {
-        let pose = sense::measured_pose(&self.physics, &self.vehicle);
         for id in CylinderId::ALL {
             let i = id.index();
             let mechanism = self.chassis.mechanism(id.kind);
             let resolved = crate::hydraulics::resolve_swing(mechanism, command.cylinder(id));
             let out = self.cylinders[i].step(&resolved, dt);
-            let swing = pose.swing(id);
+            let swing = self.joints.swing(id);
             let length = mechanism.length(swing);
             // dL/dθ: the lever arm; positive, a longer cylinder is a larger swing.
             let arm = mechanism.length_rate(swing);

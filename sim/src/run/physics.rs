@@ -42,11 +42,13 @@ pub(super) fn advance(w: &mut World<'_>, dt: f64) -> Result<(), String> {
 }
 
 impl World<'_> {
-    /// Feed the engine's cylinder lengths, rates and forces back into the hydraulic model:
-    /// the length and rate through the mounting triangle from the hinge's swing, the force from
-    /// the torque the hinge passed over its lever arm.
+    /// Measure the joint coordinates the step left ([`World::joints`]) and feed the engine's
+    /// cylinder lengths, rates and forces back into the hydraulic model: the length and rate
+    /// through the mounting triangle from the hinge's swing, the force from the torque the
+    /// hinge passed over its lever arm.
     pub fn observe_cylinders(&mut self) {
-        let pose = sense::measured_pose(&self.physics, &self.vehicle);
+        self.joints = sense::measured_pose(&self.physics, &self.vehicle);
+        let pose = &self.joints;
         for id in CylinderId::ALL {
             let mechanism = self.chassis.mechanism(id.kind);
             let swing = pose.swing(id);

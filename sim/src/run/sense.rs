@@ -54,7 +54,7 @@ pub fn take(w: &World<'_>, time_s: f64) -> Sample {
         front_frame: frame(BodyId::FrontFrame),
         rear_frame: frame(BodyId::RearFrame),
         speed_m_s: w.speed_m_s(),
-        articulation_rad: sense::measured_pose(&w.physics, &w.vehicle).articulation_rad,
+        articulation_rad: w.joints.articulation_rad,
         cylinders,
         body_ground_contact: touching,
     }
@@ -86,7 +86,7 @@ pub fn observation(w: &World<'_>, s: &Sample, m: &Metrics, control_period_s: f64
         index_rear: m.index_rear.index,
         cylinder_length_m: s.cylinders.map(|c| c.length_m),
         cylinder_rate_m_s: s.cylinders.map(|c| c.rate_m_s),
-        leg_swing_rad: crate::vehicle::sense::measured_pose(&w.physics, &w.vehicle).swing_rad,
+        leg_swing_rad: w.joints.swing_rad,
         cylinder_min_length_m: strokes.map(|l| l.0),
         cylinder_max_length_m: strokes.map(|l| l.1),
         slope_rad: w.terrain.slope_rad(),

@@ -45,6 +45,7 @@ impl Parked<'_> {
                 &mut w.physics,
                 &w.vehicle,
                 &self.model,
+                &w.joints,
                 self.articulation_rad,
             );
             self.w.actuate_cylinders(&Command::hold(), self.dt);

@@ -26,6 +26,9 @@ pub struct World<'a> {
     pub vehicle: Vehicle,
     pub cylinders: Vec<Cylinder>,
     pub drive: Drive,
+    /// The joint coordinates as the engine has them after the last step (measured once per
+    /// step, by [`World::observe_cylinders`]; at the start, as the machine was assembled).
+    pub joints: Pose,
     /// Mass, CM and CM velocity of the whole machine, the front group and the rear group after
     /// the last step, and the mean CM accelerations over it: the change of momentum per step is
     /// exactly the external force.
@@ -77,6 +80,7 @@ impl<'a> World<'a> {
             actuate::set_brake(&mut physics, &vehicle, model, t, Brake::Holding(0.0));
         }
         let groups = groups(&physics, &vehicle);
+        let joints = sense::measured_pose(&physics, &vehicle);
         Ok(Self {
             chassis,
             terrain,
@@ -84,6 +88,7 @@ impl<'a> World<'a> {
             vehicle,
             cylinders,
             drive,
+            joints,
             groups,
             cm_accel: [Vector3::zeros(); 3],
             accel_filter_hz: scenario.rollover.accel_filter_hz,

@@ -1,7 +1,7 @@
 //! Driving the vehicle's joints: the actuator stage's only contact with the engine.
 
 use super::{ContactModel, Vehicle, convert};
-use chassis_model::{BodyId, Kinematics, Tyre};
+use chassis_model::{BodyId, Kinematics, Pose, Tyre};
 use nalgebra::{UnitQuaternion, Vector3};
 use rapier3d::prelude::*;
 
@@ -24,14 +24,14 @@ fn motor_angle(q: &UnitQuaternion<f64>, axis: usize) -> f64 {
 /// and roll of the kinematics' chain (the hinge angles of the real waist) and written in the
 /// engine's own angle for the frames' present pitch and roll. The two differ by a second-order
 /// cross term (0.9° of yaw at 30° yaw with 10° of pitch and roll), which let the waist pass its
-/// ±30° stops by up to several degrees.
+/// ±30° stops by up to several degrees. `now` is the machine's present joint coordinates.
 pub fn set_articulation(
     world: &mut PhysicsWorld,
     vehicle: &Vehicle,
     model: &ContactModel,
+    now: &Pose,
     target_rad: f64,
 ) {
-    let now = super::sense::measured_pose(world, vehicle);
     let chain =
         |yaw: f64, pitch: f64, roll: f64| UnitQuaternion::from_euler_angles(roll, pitch, yaw);
     let (yaw, pitch, roll) = (

@@ -35,11 +35,6 @@ pub fn body_velocity(
     (convert::to_vec(b.linvel()), convert::to_vec(b.angvel()))
 }
 
-/// The steering angle, rad.
-pub fn articulation_rad(world: &PhysicsWorld, vehicle: &Vehicle) -> f64 {
-    measured_pose(world, vehicle).articulation_rad
-}
-
 /// A leg's swing rate, rad/s: its angular velocity relative to its parent about the hinge.
 pub fn swing_rate_rad_s(world: &PhysicsWorld, vehicle: &Vehicle, id: CylinderId) -> f64 {
     let parent = vehicle.body(Kinematics::cylinder_parent(id));

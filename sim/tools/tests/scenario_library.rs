@@ -3,6 +3,8 @@
 //! traces catch a change, and a check gives the same report twice.
 
 use chassis_tests::repo;
+use sim::metrics::Summary;
+use sim::record::SUMMARY_FILE;
 use sim::scenario::Scenario;
 use sim_tools::batch;
 use sim_tools::check::{self, Options, golden};
@@ -68,11 +70,11 @@ fn fast_shipped_scenarios_meet_their_expectations() {
     let runs = std::fs::read_dir(out.join("runs")).expect("the runs' folders");
     let mut seen = 0;
     for run in runs {
-        let summary = run.expect("a run folder").path().join("summary.json");
+        let summary = run.expect("a run folder").path().join(SUMMARY_FILE);
         let text = std::fs::read_to_string(&summary).expect("summary.json");
-        let s: serde_json::Value = serde_json::from_str(&text).expect("JSON");
-        let articulation = s["max_abs_articulation_deg"]
-            .as_f64()
+        let s: Summary = serde_json::from_str(&text).expect("a run summary");
+        let articulation = s
+            .max_abs_articulation_deg
             .unwrap_or_else(|| panic!("{}: no articulation", summary.display()));
         assert!(
             articulation <= 30.5,
