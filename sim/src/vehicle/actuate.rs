@@ -111,7 +111,8 @@ pub fn set_cylinder(world: &mut PhysicsWorld, vehicle: &Vehicle, index: usize, s
     }
 }
 
-/// The same torque on every wheel about its axle, the reaction on its carrier.
+/// Each wheel's drive torque about its axle (tyre order), the reaction on its carrier. The
+/// engine keeps a body's applied torque from step to step, so every body's is cleared first.
 pub fn set_wheel_torques(world: &mut PhysicsWorld, vehicle: &Vehicle, torque_n_m: &[f64; 6]) {
     for (_, h) in &vehicle.bodies {
         world.bodies[*h].reset_torques(false);
