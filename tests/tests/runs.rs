@@ -87,3 +87,35 @@ fn at_a_steady_9_m_s_straight_every_wheel_stays_loaded() {
         "{unloaded} of {steady} steady steps had a wheel below {threshold} N"
     );
 }
+
+/// The sanity watchdog: a machine that drives off the edge of a small heightfield falls, and the
+/// run stops as failed, saying so, instead of completing as a free fall with nothing loaded.
+#[test]
+fn a_machine_that_falls_off_the_ground_stops_the_run_as_failed() {
+    let s = scenario(
+        "scenarios/regression/rough_heightfield.toml",
+        &[
+            "terrain.slope_deg=0".into(),
+            "terrain.size_m=[10.0, 6.0]".into(),
+            "terrain.cells=[11, 7]".into(),
+            "terrain.source={ generator = { rms_height_m = 0.0, correlation_length_m = 1.0 } }"
+                .into(),
+            "manoeuvre.speed_m_s=3".into(),
+            "manoeuvre.accel_m_s2=2".into(),
+            "manoeuvre.duration_s=10".into(),
+            "manoeuvre.turn_start_s=9".into(),
+            "expect={}".into(),
+        ],
+    );
+    let summary = run(&s, "chassis_runs_falls_off");
+    assert_eq!(summary.status, sim::metrics::Status::Failed);
+    let why = summary.failure.clone().unwrap_or_default();
+    assert!(
+        why.contains("fell through the ground") && why.contains("outside the ground's extent"),
+        "{why}"
+    );
+    // Stopped within a second or two of leaving the 5 m half-length, not at the end.
+    let series = timeseries(&std::env::temp_dir().join("chassis_runs_falls_off"));
+    let t_end = series.rows.last().map_or(0.0, |r| r[0]);
+    assert!(t_end < 6.0, "stopped at {t_end} s");
+}

@@ -25,6 +25,7 @@
 
 mod atomic;
 mod columns;
+mod run_folder;
 mod summary_file;
 mod timeseries;
 
@@ -33,6 +34,7 @@ mod tests;
 
 pub use atomic::{is_temporary, replace_file, temp_path, write_atomically};
 pub use columns::{SAT_FORCE, SAT_SPEED, SAT_STROKE, metric_columns, metric_values};
+pub use run_folder::{RUN_FILES, RunFolder, SCENARIO_FILE};
 pub use summary_file::{SUMMARY_FILE, write_json_atomically, write_summary};
 pub use timeseries::{
     DEFAULT_FLUSH_EVERY_ROWS, TIMESERIES_FILE, Timeseries, TimeseriesWriter, parse_cell,
@@ -61,6 +63,8 @@ pub enum RecordError {
     ExtraValues { expected: usize, got: usize },
     #[error("{}: no column `{column}`", path.display())]
     NoSuchColumn { path: PathBuf, column: String },
+    #[error("{}: not a run's output folder: {problem}", path.display())]
+    NotARunFolder { path: PathBuf, problem: String },
     #[error("{}: row {row}: a value is not a number", path.display())]
     NotANumber { path: PathBuf, row: usize },
 }

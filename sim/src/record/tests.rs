@@ -285,3 +285,89 @@ fn a_failed_summary_write_leaves_the_old_file() {
     );
     assert_eq!(dir.files(), vec![SUMMARY_FILE]);
 }
+
+fn files_of(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .expect("listable")
+        .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn a_run_folder_appears_whole_when_committed_and_not_before() {
+    let dir = TestDir::new("run-folder");
+    let target = dir.join("out");
+    std::fs::create_dir_all(&target).expect("the previous run's folder");
+    std::fs::write(target.join(SUMMARY_FILE), "old").expect("old summary");
+    std::fs::write(target.join(SCENARIO_FILE), "old").expect("old scenario");
+    let folder = RunFolder::begin(&target).expect("a run's folder");
+    std::fs::write(folder.path().join(SCENARIO_FILE), "new").expect("new scenario");
+    std::fs::write(folder.path().join(TIMESERIES_FILE), "new").expect("new series");
+    // Half written: the target is still the previous run's, whole.
+    assert_eq!(files_of(&target), vec![SCENARIO_FILE, SUMMARY_FILE]);
+    assert_eq!(
+        std::fs::read_to_string(target.join(SCENARIO_FILE)).expect("r"),
+        "old"
+    );
+    std::fs::write(folder.path().join(SUMMARY_FILE), "new").expect("new summary");
+    folder.commit().expect("swapped in");
+    assert_eq!(
+        files_of(&target),
+        vec![SCENARIO_FILE, SUMMARY_FILE, TIMESERIES_FILE]
+    );
+    for f in RUN_FILES {
+        assert_eq!(std::fs::read_to_string(target.join(f)).expect("r"), "new");
+    }
+    // Nothing is left beside the target: neither the staging folder nor the old set.
+    assert_eq!(files_of(&dir.0), vec!["out"]);
+}
+
+#[test]
+fn a_run_folder_dropped_before_its_commit_leaves_the_target_as_it_was() {
+    let dir = TestDir::new("run-folder-dropped");
+    let target = dir.join("out");
+    {
+        let folder = RunFolder::begin(&target).expect("a new folder");
+        std::fs::write(folder.path().join(SCENARIO_FILE), "new").expect("w");
+    }
+    assert!(!target.exists(), "an uncommitted run made its folder");
+    assert!(files_of(&dir.0).is_empty());
+}
+
+#[test]
+fn a_folder_with_files_a_run_does_not_write_is_refused_untouched() {
+    let dir = TestDir::new("run-folder-foreign");
+    let target = dir.join("project");
+    std::fs::create_dir_all(target.join("src")).expect("a project");
+    std::fs::write(target.join("Cargo.toml"), "[package]").expect("w");
+    let err = RunFolder::begin(&target).expect_err("not a run's folder");
+    let text = err.to_string();
+    assert!(
+        text.contains("Cargo.toml") && text.contains("src"),
+        "{text}"
+    );
+    assert_eq!(files_of(&target), vec!["Cargo.toml", "src"]);
+    assert_eq!(files_of(&dir.0), vec!["project"]);
+    // A file where the folder should be, and the current directory by name, too.
+    std::fs::write(dir.join("file"), "x").expect("w");
+    assert!(RunFolder::begin(&dir.join("file")).is_err());
+    assert!(RunFolder::begin(Path::new(".")).is_err());
+}
+
+#[test]
+fn the_staging_folder_of_a_killed_run_is_cleared_by_the_next() {
+    let dir = TestDir::new("run-folder-abandoned");
+    // No process has this id (the kernel's pid_max is far below it).
+    let dead = dir.join(".out.partial-4000000000-0");
+    std::fs::create_dir_all(&dead).expect("an abandoned staging folder");
+    let folder = RunFolder::begin(&dir.join("out")).expect("begins");
+    if Path::new("/proc/self").exists() {
+        assert!(
+            !dead.exists(),
+            "the dead run's staging folder is still there"
+        );
+    }
+    folder.commit().expect("commits");
+}

@@ -1,7 +1,8 @@
 //! The log tick, every `output.log_period_s`: the machine sensed, the metrics stage (measures,
 //! lift-off and rollover detectors, the summary), the time series' row, the observer, and the
-//! manoeuvre's own detectors (which may end a tilt table once it has tipped). A run ends
-//! `rollover.grace_s` after a rollover.
+//! sanity watchdog (`watchdog`: a machine under the ground or long in the air stops the run as
+//! failed), the manoeuvre's own detectors (which may end a tilt table once it has tipped). A run
+//! ends `rollover.grace_s` after a rollover.
 
 use super::{Flow, LogTick, Model, RunError, RunObserver, State, sense};
 use crate::record::{RecordError, TimeseriesWriter};
@@ -53,6 +54,10 @@ pub(super) fn tick(
     observer
         .on_log_tick(&LogTick::new(time_s, &sample, &outcome, &extra, &s.world))
         .map_err(RunError::Observer)?;
+    if let Some(problem) = s.watchdog.check(&sample, &s.world.terrain) {
+        s.failure = Some(format!("stopped at t = {time_s:.3} s: {problem}"));
+        return Ok(Flow::Break(()));
+    }
     let table_deg = m.scenario.ground_tilt_rad(time_s).to_degrees();
     let detected = s
         .manoeuvre

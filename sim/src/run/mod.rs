@@ -12,7 +12,8 @@
 //!                               cylinders' oil springs through the hydraulics
 //!                physics step   the engine's substeps -> finite check -> read the cylinders back
 //!                log tick       (every log period) sense -> metrics -> the CSV row -> observer
-//!                               -> the manoeuvre's detectors
+//!                               -> the watchdog (watchdog.rs: under the ground, long in the
+//!                               air) -> the manoeuvre's detectors
 //! end:           finish         summary.json, the result hash, the observer's end
 //! ```
 //!
@@ -35,6 +36,7 @@ mod sense;
 mod settle;
 #[cfg(test)]
 mod tests;
+mod watchdog;
 mod world;
 
 use crate::metrics::{ManoeuvreDetector, MetricsConfig, MetricsState, Summary, Watch};
@@ -51,8 +53,7 @@ pub use observe::{LogTick, NoObserver, ObserverError, RunObserver, RunStart};
 pub use prepare::{PrepareError, Prepared, load_chassis, prepare};
 pub use world::World;
 
-/// The files a run writes into its output folder.
-pub const SCENARIO_FILE: &str = "scenario.toml";
+pub use crate::record::SCENARIO_FILE;
 
 /// Why a run could not be carried out at all. A run that starts and then diverges is not an
 /// error: it ends with a failed summary.
@@ -76,6 +77,12 @@ pub enum RunError {
         #[source]
         source: std::io::Error,
     },
+    #[error(
+        "{}: the output folder holds this run's input {}; give another --out",
+        out.display(),
+        input.display()
+    )]
+    OutputHoldsInput { out: PathBuf, input: PathBuf },
     #[error("writing {path}: {source}")]
     Write {
         path: PathBuf,
@@ -192,8 +199,9 @@ struct State<'a> {
     log: TimeseriesWriter,
     /// Physics steps done after t = 0.
     done: u64,
-    /// Why the run stopped early (it diverged).
+    /// Why the run stopped early (it diverged, or the watchdog stopped it).
     failure: Option<String>,
+    watchdog: watchdog::Watchdog,
 }
 
 impl<'a> State<'a> {
@@ -228,6 +236,7 @@ impl<'a> State<'a> {
             log,
             done: 0,
             failure: None,
+            watchdog: watchdog::Watchdog::default(),
         })
     }
 }

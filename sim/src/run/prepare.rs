@@ -13,6 +13,7 @@
 
 use super::{NoObserver, RunError, RunObserver};
 use crate::metrics::Summary;
+use crate::record::RunFolder;
 use crate::scenario::{Limits, Problem, Scenario, ScenarioError};
 use chassis_model::{Chassis, ChassisError};
 use controllers::{Controller, ControllerError};
@@ -54,6 +55,8 @@ pub struct Prepared {
     pub scenario: Scenario,
     pub chassis: Chassis,
     pub controller: Box<dyn Controller + Send>,
+    /// The scenario file it was read from, `None` for the embedded default.
+    pub file: Option<PathBuf>,
 }
 
 /// Load the scenario `file` (the embedded default when `None`) with `overrides` and prepare it.
@@ -92,16 +95,52 @@ impl Prepared {
             scenario,
             chassis,
             controller,
+            file: file.map(Path::to_path_buf),
         })
     }
 
-    /// Run it into `out_dir` (see [`super::run_observed`]).
+    /// Run it into `out_dir` (see [`super::run_observed`]), which is replaced whole when the
+    /// run ends ([`RunFolder`]): a run that cannot start, or is killed, leaves it as it was.
     pub fn run(self, out_dir: &Path, observer: &mut dyn RunObserver) -> Result<Summary, RunError> {
+        let folder = self.output_folder(out_dir)?;
+        let summary = self.run_in(&folder, observer)?;
+        folder.commit()?;
+        Ok(summary)
+    }
+
+    /// The output folder `out_dir` opened for this run: refused when it holds anything but a
+    /// run's files, or when the run reads one of its inputs from it (the scenario file of an
+    /// earlier run, rerun into its own folder, would be replaced while it is the input).
+    pub fn output_folder(&self, out_dir: &Path) -> Result<RunFolder, RunError> {
+        let out = std::fs::canonicalize(out_dir).ok();
+        let inputs = [
+            self.file.as_deref(),
+            self.scenario.chassis.as_deref(),
+            self.scenario.terrain.height_file(),
+        ];
+        for input in inputs.into_iter().flatten() {
+            let folder = input.parent().and_then(|p| std::fs::canonicalize(p).ok());
+            if out.is_some() && folder == out {
+                return Err(RunError::OutputHoldsInput {
+                    out: out_dir.to_path_buf(),
+                    input: input.to_path_buf(),
+                });
+            }
+        }
+        Ok(RunFolder::begin(out_dir)?)
+    }
+
+    /// Run it into the staging folder of `folder`; the caller commits it.
+    pub fn run_in(
+        self,
+        folder: &RunFolder,
+        observer: &mut dyn RunObserver,
+    ) -> Result<Summary, RunError> {
         super::run_observed(
             &self.scenario,
             &self.chassis,
             self.controller,
-            out_dir,
+            folder.path(),
             observer,
         )
     }

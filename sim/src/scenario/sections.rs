@@ -44,6 +44,17 @@ impl TerrainConfig {
             Self::Heightfield(h) => h.uphill_side,
         }
     }
+
+    /// The height file the ground is read from, if it is.
+    pub fn height_file(&self) -> Option<&std::path::Path> {
+        match self {
+            Self::Heightfield(HeightfieldTerrain {
+                source: HeightfieldSource::File(path),
+                ..
+            }) => Some(path),
+            _ => None,
+        }
+    }
 }
 
 pub(crate) fn default_slope_deg() -> f64 {

@@ -107,22 +107,41 @@ pub fn load_all(files: &[PathBuf]) -> Result<Vec<(PathBuf, Scenario)>, BatchErro
     }
 }
 
-/// The run folder of the scenario `file` under `root`: `root/runs/<its path with separators
-/// made plain>`.
+/// The run folder of the scenario `file` under `root`: `root/runs/` and then the file's path,
+/// folder by folder (`scenarios/paper/a.toml` runs in `runs/scenarios/paper/a.toml/`), so two
+/// files never share a run folder. A path's root and `..` steps are written as `%root` and `%up`,
+/// and any character but a letter, digit, `.`, `-` or `_` as `%` and its UTF-8 bytes in hex, so
+/// the mapping is one to one and never leaves `runs/`.
 pub fn run_dir(root: &Path, file: &Path) -> PathBuf {
-    let flat: String = file
-        .display()
-        .to_string()
-        .chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() || c == '.' || c == '-' {
-                c
-            } else {
-                '_'
+    use std::path::Component;
+    let mut dir = root.join("runs");
+    for part in file.components() {
+        match part {
+            Component::Prefix(_) | Component::RootDir => dir.push("%root"),
+            Component::CurDir => {}
+            Component::ParentDir => dir.push("%up"),
+            Component::Normal(name) => dir.push(escaped(&name.to_string_lossy())),
+        }
+    }
+    dir
+}
+
+/// A file name with every character but `[A-Za-z0-9._-]` written as `%XX` per UTF-8 byte, and a
+/// leading `.` too (no hidden run folders).
+fn escaped(name: &str) -> String {
+    let mut out = String::with_capacity(name.len());
+    for (i, c) in name.chars().enumerate() {
+        let plain = c.is_ascii_alphanumeric() || matches!(c, '-' | '_') || (c == '.' && i > 0);
+        if plain {
+            out.push(c);
+        } else {
+            let mut buf = [0u8; 4];
+            for b in c.encode_utf8(&mut buf).bytes() {
+                out.push_str(&format!("%{b:02X}"));
             }
-        })
-        .collect();
-    root.join("runs").join(flat.trim_start_matches(['_', '.']))
+        }
+    }
+    out
 }
 
 /// Prepare the scenario read from `file` (its chassis, the fit, its controller) and run it into
@@ -165,4 +184,31 @@ pub fn map<I: Sync, T: Send>(
     f: impl Fn(&I) -> T + Sync + Send,
 ) -> Result<Vec<T>, BatchError> {
     in_pool(jobs, || items.par_iter().map(f).collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::run_dir;
+    use std::path::{Path, PathBuf};
+
+    #[test]
+    fn every_scenario_file_gets_a_run_folder_of_its_own() {
+        let root = Path::new("report");
+        let dir = |f: &str| run_dir(root, Path::new(f));
+        // These once shared `runs/a_b.toml`.
+        assert_ne!(dir("a/b.toml"), dir("a_b.toml"));
+        assert_eq!(dir("a/b.toml"), PathBuf::from("report/runs/a/b.toml"));
+        assert_eq!(dir("./a_b.toml"), PathBuf::from("report/runs/a_b.toml"));
+        // A path outside the current folder stays under runs/, distinct from one inside.
+        assert_eq!(dir("../x.toml"), PathBuf::from("report/runs/%up/x.toml"));
+        assert_ne!(dir("../x.toml"), dir("%up/x.toml"));
+        assert_eq!(
+            dir("/abs/x.toml"),
+            PathBuf::from("report/runs/%root/abs/x.toml")
+        );
+        // No hidden folders, and odd characters written out.
+        assert_eq!(dir(".h.toml"), PathBuf::from("report/runs/%2Eh.toml"));
+        assert_eq!(dir("a b.toml"), PathBuf::from("report/runs/a%20b.toml"));
+        assert_ne!(dir("a b.toml"), dir("a%20b.toml"));
+    }
 }

@@ -228,16 +228,18 @@ fn converge_compares_a_scenario_at_half_its_step() {
 #[test]
 fn a_bad_recording_target_exits_2_and_leaves_earlier_results_alone() {
     let out = std::env::temp_dir().join("chassis_sim_cli_rrd_keep");
+    let _ = std::fs::remove_dir_all(&out);
     std::fs::create_dir_all(&out).expect("dir");
     std::fs::write(out.join("summary.json"), "{\"earlier\": true}").expect("write");
-    let blocker = out.join("not_a_folder");
+    // Beside the output folder: a run's folder holds only a run's files.
+    let blocker = std::env::temp_dir().join("chassis_sim_cli_rrd_keep_not_a_folder");
     std::fs::write(&blocker, "a file").expect("write");
     let under_a_file = blocker.join("run.rrd");
     for (flag, value, needle) in [
         (
             "--rrd",
             under_a_file.to_str().expect("utf-8"),
-            "not_a_folder",
+            "rrd_keep_not_a_folder",
         ),
         ("--connect", "not a url", "not a url"),
         (

@@ -143,11 +143,11 @@ fn two_recordings_of_the_same_run_hold_the_same_data() {
     assert!(ca == cb, "the two recordings' contents differ");
 }
 
-/// A run that diverges (here: the machine falls past a patch of ground far too small to carry
-/// it until the runaway check stops the run) still leaves a finished, readable recording up to
-/// the failure, with the failure in its event log.
+/// A run that fails (here: the machine falls past a patch of ground far too small to carry it
+/// until the watchdog stops the run) still leaves a finished, readable recording up to the
+/// failure, with the failure in its event log.
 #[test]
-fn a_diverging_run_leaves_a_readable_recording() {
+fn a_failed_run_leaves_a_readable_recording() {
     let s = Scenario::load(
         chassis_tests::repo("scenarios/examples/park.toml"),
         &[
@@ -160,14 +160,14 @@ fn a_diverging_run_leaves_a_readable_recording() {
             "timing.dt_s=0.01".into(),
             "timing.control_period_s=0.01".into(),
             "output.log_period_s=0.1".into(),
-            "output.visual_period_s=0.5".into(),
+            "output.visual_period_s=0.1".into(),
         ],
     )
     .expect("scenario");
     let (summary, dir) = recorded_run(&s, "chassis_recording_diverged");
     assert_eq!(summary.status, sim::metrics::Status::Failed);
     let failure = summary.failure.clone().unwrap_or_default();
-    assert!(failure.contains("diverged"), "{failure}");
+    assert!(failure.contains("fell through the ground"), "{failure}");
     let r = Recording::read(&dir.join("run.rrd")).expect("the recording reads back");
     assert!(r.has_footer);
     let (_, rows) = csv(&dir);
@@ -175,11 +175,11 @@ fn a_diverging_run_leaves_a_readable_recording() {
     assert_eq!(plotted.len(), rows.len());
     assert!(!plotted.is_empty());
     let last = r.times_s(&paths::body(BodyId::RearFrame));
-    assert!(last.last().copied().unwrap_or(0.0) > 1.0);
+    assert!(last.last().copied().unwrap_or(0.0) >= 0.3);
     let events = r.events();
     let (t, text) = events.last().expect("events");
     assert!(
-        text.contains("run failed") && text.contains("diverged"),
+        text.contains("run failed") && text.contains("fell through the ground"),
         "{text}"
     );
     assert!((t - rows[rows.len() - 1][0]).abs() < 1e-9);

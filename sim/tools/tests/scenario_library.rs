@@ -67,10 +67,10 @@ fn fast_shipped_scenarios_meet_their_expectations() {
     assert!(report.passed >= 12, "\n{lines}");
     // Table 1's waist range holds before any rollover (the steady circle's and the long
     // park's fixed waist never comes near it).
-    let runs = std::fs::read_dir(out.join("runs")).expect("the runs' folders");
     let mut seen = 0;
-    for run in runs {
-        let summary = run.expect("a run folder").path().join(SUMMARY_FILE);
+    for checked in &report.scenarios {
+        let file = std::path::Path::new(&checked.file);
+        let summary = batch::run_dir(&out, file).join(SUMMARY_FILE);
         let text = std::fs::read_to_string(&summary).expect("summary.json");
         let s: Summary = serde_json::from_str(&text).expect("a run summary");
         let articulation = s

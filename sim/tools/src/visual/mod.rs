@@ -90,6 +90,10 @@ pub enum VisualError {
         "`{url}` is not a viewer address ({message}); a running viewer listens on rerun+http://127.0.0.1:9876/proxy"
     )]
     Url { url: String, message: String },
+    #[error(
+        "{url}: no viewer to stream to ({why}); start one with `rerun`, or save the run with --rrd FILE"
+    )]
+    NoViewer { url: String, why: String },
     #[error("cannot start the Rerun viewer: {0}")]
     Spawn(rerun::SpawnError),
     #[error("recording: {0}")]
@@ -117,10 +121,42 @@ pub fn run_recorded(
     targets: &Targets,
 ) -> Result<Summary, RecordedRunError> {
     let id = recording_id(&prepared.scenario, &prepared.chassis);
-    let mut recorder = Recorder::open(targets, &id).map_err(RecordedRunError::Open)?;
-    let summary = prepared.run(out_dir, &mut recorder)?;
+    let folder = prepared.output_folder(out_dir)?;
+    // A recording saved into the output folder is part of the run's set: written into the
+    // staging folder with the rest, so it is replaced with them.
+    let mut targets = targets.clone();
+    if let Some(inside) = targets.rrd.as_deref().and_then(|r| path_inside(r, out_dir)) {
+        targets.rrd = Some(folder.path().join(inside));
+    }
+    let mut recorder = Recorder::open(&targets, &id).map_err(RecordedRunError::Open)?;
+    let summary = prepared.run_in(&folder, &mut recorder)?;
     recorder.close().map_err(RecordedRunError::Close)?;
+    folder.commit().map_err(RunError::from)?;
     Ok(summary)
+}
+
+/// `file`'s path relative to `folder` when it lies inside it (`out/run.rrd`, `./out/a/b.rrd`,
+/// or through a link), whether or not either exists yet.
+fn path_inside(file: &Path, folder: &Path) -> Option<PathBuf> {
+    resolved(file)?
+        .strip_prefix(resolved(folder)?)
+        .ok()
+        .map(Path::to_path_buf)
+}
+
+/// A path made absolute with its deepest existing ancestor's links resolved, the rest as given.
+fn resolved(path: &Path) -> Option<PathBuf> {
+    let mut existing = std::path::absolute(path).ok()?;
+    let mut rest = Vec::new();
+    loop {
+        if let Ok(real) = std::fs::canonicalize(&existing) {
+            let mut full = real;
+            full.extend(rest.iter().rev());
+            return Some(full);
+        }
+        rest.push(existing.file_name()?.to_os_string());
+        existing = existing.parent()?.to_path_buf();
+    }
 }
 
 /// The recording id of a run: a hash of the resolved scenario and the chassis description, so
@@ -269,12 +305,47 @@ fn grpc_sink(url: &str) -> Result<rerun::sink::GrpcSink, VisualError> {
         url: url.to_string(),
         message,
     };
-    match url.parse::<rerun::external::re_uri::RedapUri>() {
-        Ok(rerun::external::re_uri::RedapUri::Proxy(uri)) => Ok(rerun::sink::GrpcSink::new(uri)),
-        Ok(_) => Err(bad("it names a dataset server, not a viewer's proxy".into())),
-        Err(e) => Err(bad(e.to_string())),
+    let sink = match url.parse::<rerun::external::re_uri::RedapUri>() {
+        Ok(rerun::external::re_uri::RedapUri::Proxy(uri)) => rerun::sink::GrpcSink::new(uri),
+        Ok(_) => return Err(bad("it names a dataset server, not a viewer's proxy".into())),
+        Err(e) => return Err(bad(e.to_string())),
+    };
+    // The sink connects in the background and, until it has, queues what is logged: with no
+    // viewer at the address the queue fills and the run would wait on it for ever. The viewer
+    // must answer before the run starts.
+    let began = std::time::Instant::now();
+    loop {
+        match sink.status() {
+            rerun::sink::GrpcSinkConnectionState::Connected => return Ok(sink),
+            rerun::sink::GrpcSinkConnectionState::Disconnected(why) => {
+                let why = why
+                    .err()
+                    .map_or("it closed the connection".into(), |e| e.to_string());
+                return Err(VisualError::NoViewer {
+                    url: url.to_owned(),
+                    why,
+                });
+            }
+            rerun::sink::GrpcSinkConnectionState::Connecting { .. }
+                if began.elapsed() >= VIEWER_CONNECT_TIMEOUT =>
+            {
+                return Err(VisualError::NoViewer {
+                    url: url.to_owned(),
+                    why: format!(
+                        "no viewer answered within {} s",
+                        VIEWER_CONNECT_TIMEOUT.as_secs()
+                    ),
+                });
+            }
+            rerun::sink::GrpcSinkConnectionState::Connecting { .. } => {
+                std::thread::sleep(std::time::Duration::from_millis(20));
+            }
+        }
     }
 }
+
+/// How long a viewer has to answer `--connect` or `--spawn` before the run is refused.
+pub const VIEWER_CONNECT_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(5);
 
 fn boxed(e: rerun::RecordingStreamError) -> ObserverError {
     Box::new(e)
