@@ -284,12 +284,20 @@ impl Fis {
     }
 }
 
+/// The most points an output universe may be sampled at. The toolbox's default is 101 and a
+/// finer grid than this moves a centroid by less than a hundred-thousandth of the universe; a
+/// number far larger is a mistake, and each output term keeps its samples in memory.
+pub const MAX_NUM_SAMPLES: usize = 100_001;
+
 fn validate(spec: &FisSpec) -> Result<(), FisError> {
     check_name("name", &spec.name)?;
-    if spec.num_samples < 2 {
+    if !(2..=MAX_NUM_SAMPLES).contains(&spec.num_samples) {
         return Err(FisError::invalid(
             "num_samples",
-            format!("needs at least 2 points, got {}", spec.num_samples),
+            format!(
+                "needs 2..={MAX_NUM_SAMPLES} points, got {}",
+                spec.num_samples
+            ),
         ));
     }
     check_variables("inputs", &spec.inputs)?;

@@ -19,6 +19,11 @@ use super::sections::{HeightfieldTerrain, PlaneTerrain};
 /// directory (where the user typed them), not to the scenario file.
 const PATH_KEYS: &[&str] = &["chassis", "terrain.source.file"];
 
+/// The most segments a `--set` key may have. Scenario keys are a few names deep
+/// (`terrain.source.rms_height_m`); a key far deeper can only be a mistake, and one of tens of
+/// thousands of segments would nest tables deeper than the deserializer's stack.
+const MAX_KEY_SEGMENTS: usize = 16;
+
 /// One `--set key.path=value`.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Override {
@@ -31,12 +36,18 @@ impl Override {
     pub fn parse(arg: &str, file: &str) -> Result<Self, ScenarioError> {
         let bad = |message: &str| ScenarioError::Override {
             file: file.to_owned(),
-            arg: arg.to_owned(),
+            arg: shortened(arg),
             message: message.to_owned(),
         };
         let (key, raw) = arg
             .split_once('=')
             .ok_or_else(|| bad("expected key.path=value"))?;
+        let segments = key.trim().split('.').count();
+        if segments > MAX_KEY_SEGMENTS {
+            return Err(bad(&format!(
+                "the key has {segments} dot-separated names; a scenario key has at most {MAX_KEY_SEGMENTS}"
+            )));
+        }
         let path: Vec<String> = key.trim().split('.').map(str::to_owned).collect();
         let valid_segment = |s: &String| {
             !s.is_empty()
@@ -90,10 +101,20 @@ impl Override {
     fn err(&self, file: &str, message: &str) -> ScenarioError {
         ScenarioError::Override {
             file: file.to_owned(),
-            arg: self.arg.clone(),
+            arg: shortened(&self.arg),
             message: message.to_owned(),
         }
     }
+}
+
+/// An argument as a message quotes it: whole, or its start and its length when it is long.
+fn shortened(arg: &str) -> String {
+    const SHOWN: usize = 80;
+    if arg.chars().count() <= SHOWN {
+        return arg.to_owned();
+    }
+    let head: String = arg.chars().take(SHOWN).collect();
+    format!("{head}… ({} characters)", arg.chars().count())
 }
 
 /// The text as one TOML value (`9`, `true`, `"x"`, `[1, 2]`, `{ type = "park" }`), or else the
@@ -173,6 +194,7 @@ pub(crate) fn deserialize(table: &Table) -> Result<Scenario, Vec<Problem>> {
         Ok(s) => Ok(s),
         Err(e) => {
             let (path, message) = (key_path(e.path()), e.inner().message().to_owned());
+            let message = name_expected(table, &path, &message).unwrap_or(message);
             Err(diagnose_tagged(table, &path).unwrap_or_else(|| vec![problem(&path, &message)]))
         }
     }
@@ -181,8 +203,46 @@ pub(crate) fn deserialize(table: &Table) -> Result<Scenario, Vec<Problem>> {
 /// Deserialize any strict table (a sweep file, say) the way a scenario is: the first serde error
 /// becomes a problem at its key path, in the same plain words.
 pub fn deserialize_strict<T: DeserializeOwned>(table: &Table) -> Result<T, Problem> {
-    serde_path_to_error::deserialize::<_, T>(table.clone())
-        .map_err(|e| problem(&key_path(e.path()), e.inner().message()))
+    serde_path_to_error::deserialize::<_, T>(table.clone()).map_err(|e| {
+        let (path, message) = (key_path(e.path()), e.inner().message().to_owned());
+        let message = name_expected(table, &path, &message).unwrap_or(message);
+        problem(&path, &message)
+    })
+}
+
+/// A key that takes one of a few names (`turn = "uphill"`) given something else: the TOML
+/// reader says "expected string only, found unit variant", which names neither what was wanted
+/// nor what was found. Said plainly, with the value found.
+fn name_expected(table: &Table, path: &str, message: &str) -> Option<String> {
+    if !(message.contains("unit variant") || message.contains("string only")) {
+        return None;
+    }
+    let found = value_at(table, path)?;
+    Some(format!(
+        "expected one of its names as a string (in quotes), found {} ({found})",
+        a_type(found)
+    ))
+}
+
+/// The value at a key path as [`key_path`] writes it (`a.b[2].c`).
+fn value_at<'t>(table: &'t Table, path: &str) -> Option<&'t Value> {
+    let mut here: Option<&Value> = None;
+    for segment in path.split('.') {
+        let (name, indices) = match segment.find('[') {
+            Some(i) => (&segment[..i], &segment[i..]),
+            None => (segment, ""),
+        };
+        let mut v = match here {
+            None => table.get(name)?,
+            Some(Value::Table(t)) => t.get(name)?,
+            Some(_) => return None,
+        };
+        for index in indices.split(['[', ']']).filter(|s| !s.is_empty()) {
+            v = v.as_array()?.get(index.parse::<usize>().ok()?)?;
+        }
+        here = Some(v);
+    }
+    here
 }
 
 /// Keys of a scenario that hold file paths (dotted, from the top of the file).
@@ -407,7 +467,12 @@ fn note_type(p: Problem, section: &str, tag: &str) -> Problem {
 /// The problems of reading `rest` as a `T`, or `None` if it reads.
 fn check<T: DeserializeOwned>(rest: &Table) -> Option<Vec<Problem>> {
     let err = serde_path_to_error::deserialize::<_, T>(rest.clone()).err()?;
-    let first = problem(&key_path(err.path()), err.inner().message());
+    let path = key_path(err.path());
+    let message = err.inner().message();
+    let first = problem(
+        &path,
+        &name_expected(rest, &path, message).unwrap_or_else(|| message.to_owned()),
+    );
     let fields = struct_fields::<T>();
     if !first.message.starts_with("unknown key") || fields.is_empty() {
         return Some(vec![first]);

@@ -44,7 +44,8 @@ pub use sections::{
     RoughnessGenerator, TerrainConfig, Timing,
 };
 pub use validate::{
-    Limits, MAX_DURATION_S, MAX_HEIGHTFIELD_SAMPLES, MAX_SLOPE_DEG, MAX_SPEED_M_S, MAX_TILT_DEG,
+    Limits, MAX_DURATION_S, MAX_HEIGHTFIELD_SAMPLES, MAX_ROUGHNESS_RMS_M, MAX_SLOPE_DEG,
+    MAX_SPEED_M_S, MAX_TERRAIN_HEIGHT_M, MAX_TERRAIN_SIZE_M, MAX_TILT_DEG, number,
 };
 
 pub use layering::{FILE_KEYS, absolutize_file_keys};

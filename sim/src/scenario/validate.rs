@@ -34,6 +34,28 @@ pub const MAX_TILT_DEG: f64 = 60.0;
 pub const MAX_SPEED_M_S: f64 = 30.0;
 /// Largest heightfield, in samples.
 pub const MAX_HEIGHTFIELD_SAMPLES: u64 = 16 * 1024 * 1024;
+/// Largest heightfield extent each way, m. The engine works in single precision: 10 km from the
+/// origin a position still resolves to about a millimetre, and no run of this machine drives that
+/// far.
+pub const MAX_TERRAIN_SIZE_M: f64 = 10_000.0;
+/// Largest height of the ground off the slope plane, either way, m (a height file's samples, a
+/// generated surface's). Forest ground stands metres, not kilometres, off its mean slope: beyond
+/// this a height is a unit or a file mistake, and a few kilometres further the single-precision
+/// surface can no longer carry the machine.
+pub const MAX_TERRAIN_HEIGHT_M: f64 = 1_000.0;
+/// Largest RMS height of generated roughness, m: its peaks, a few RMS heights, stay well inside
+/// [`MAX_TERRAIN_HEIGHT_M`].
+pub const MAX_ROUGHNESS_RMS_M: f64 = 100.0;
+
+/// A number as a message shows it: as Rust prints it, or in exponent form when that would run to
+/// dozens of digits (`1e300`, not three hundred of them).
+pub fn number(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && !(1e-6..1e9).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
 
 /// Collects problems; each check also rejects NaN and infinities.
 struct Checks(Vec<Problem>);
@@ -47,32 +69,41 @@ impl Checks {
         if v.is_finite() {
             return true;
         }
-        self.fail(key, format!("{v} is not a finite number"));
+        self.fail(key, format!("{} is not a finite number", number(v)));
         false
     }
 
     fn positive(&mut self, key: &str, v: f64) {
         if self.finite(key, v) && v <= 0.0 {
-            self.fail(key, format!("{v} must be greater than 0"));
+            self.fail(key, format!("{} must be greater than 0", number(v)));
         }
     }
 
     fn non_negative(&mut self, key: &str, v: f64) {
         if self.finite(key, v) && v < 0.0 {
-            self.fail(key, format!("{v} must not be negative"));
+            self.fail(key, format!("{} must not be negative", number(v)));
         }
     }
 
     /// In (0, hi].
     fn positive_at_most(&mut self, key: &str, v: f64, hi: f64) {
         if self.finite(key, v) && !(v > 0.0 && v <= hi) {
-            self.fail(key, format!("{v} is outside (0, {hi}]"));
+            self.fail(key, format!("{} is outside (0, {hi}]", number(v)));
         }
     }
 
     fn range(&mut self, key: &str, v: f64, lo: f64, hi: f64) {
         if self.finite(key, v) && !(lo..=hi).contains(&v) {
-            self.fail(key, format!("{v} is outside {lo}..={hi}"));
+            self.fail(key, format!("{} is outside {lo}..={hi}", number(v)));
+        }
+    }
+
+    /// `path` must be a file that exists (a folder is named as one).
+    fn file(&mut self, key: &str, path: &std::path::Path) {
+        if path.is_dir() {
+            self.fail(key, format!("{} is a folder, not a file", path.display()));
+        } else if !path.is_file() {
+            self.fail(key, format!("no such file: {}", path.display()));
         }
     }
 
@@ -105,10 +136,8 @@ pub(crate) fn validate(s: &Scenario, limits: &Limits) -> Result<(), Vec<Problem>
             format!("{} is larger than TOML can hold ({})", s.seed, i64::MAX),
         );
     }
-    if let Some(path) = &s.chassis
-        && !path.is_file()
-    {
-        c.fail("chassis", format!("no such file: {}", path.display()));
+    if let Some(path) = &s.chassis {
+        c.file("chassis", path);
     }
     terrain(&mut c, &s.terrain);
     manoeuvre(&mut c, &s.manoeuvre, &s.terrain, limits);
@@ -147,8 +176,9 @@ fn terrain(c: &mut Checks, t: &TerrainConfig) {
     let TerrainConfig::Heightfield(h) = t else {
         return;
     };
-    c.positive("terrain.size_m[0]", h.size_m[0]);
-    c.positive("terrain.size_m[1]", h.size_m[1]);
+    for (i, size) in h.size_m.iter().enumerate() {
+        c.positive_at_most(&format!("terrain.size_m[{i}]"), *size, MAX_TERRAIN_SIZE_M);
+    }
     for (i, n) in h.cells.iter().enumerate() {
         if *n < 2 {
             c.fail(
@@ -165,16 +195,14 @@ fn terrain(c: &mut Checks, t: &TerrainConfig) {
         );
     }
     match &h.source {
-        HeightfieldSource::File(path) => {
-            if !path.is_file() {
-                c.fail(
-                    "terrain.source.file",
-                    format!("no such file: {}", path.display()),
-                );
-            }
-        }
+        HeightfieldSource::File(path) => c.file("terrain.source.file", path),
         HeightfieldSource::Generator(g) => {
-            c.non_negative("terrain.source.generator.rms_height_m", g.rms_height_m);
+            c.range(
+                "terrain.source.generator.rms_height_m",
+                g.rms_height_m,
+                0.0,
+                MAX_ROUGHNESS_RMS_M,
+            );
             c.positive(
                 "terrain.source.generator.correlation_length_m",
                 g.correlation_length_m,
@@ -188,7 +216,7 @@ fn articulation(c: &mut Checks, key: &str, deg: f64, limits: &Limits) {
     if c.finite(key, deg) && deg.abs() > lim {
         c.fail(
             key,
-            format!("{deg} exceeds the articulation limit of ±{lim}"),
+            format!("{} exceeds the articulation limit of ±{lim}", number(deg)),
         );
     }
 }
@@ -257,11 +285,18 @@ fn manoeuvre(c: &mut Checks, m: &Manoeuvre, terrain: &TerrainConfig, limits: &Li
         }
         Manoeuvre::Park(p) => c.positive("manoeuvre.duration_s", p.duration_s),
     }
+    // The length that follows from the keys together (a tilt table's sweep over its rate, a
+    // circle's ramp to its top speed): infinite when a rate is tiny. NaN only follows from a key
+    // reported above.
     let total = m.duration_s(terrain);
-    if total.is_finite() && total > MAX_DURATION_S {
+    if !total.is_nan() && total > MAX_DURATION_S {
         c.fail(
             "manoeuvre",
-            format!("the run would last {total} s, more than {MAX_DURATION_S} s"),
+            if total < 1e9 {
+                format!("the run would last {total:.1} s, more than {MAX_DURATION_S} s")
+            } else {
+                format!("the run would last {total:.3e} s, more than {MAX_DURATION_S} s")
+            },
         );
     }
 }

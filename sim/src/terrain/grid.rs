@@ -1,7 +1,7 @@
 //! A regular grid of heights over the slope plane, and the surface rapier builds from it.
 
 use super::TerrainError;
-use crate::scenario::MAX_HEIGHTFIELD_SAMPLES;
+use crate::scenario::{MAX_HEIGHTFIELD_SAMPLES, MAX_TERRAIN_HEIGHT_M, MAX_TERRAIN_SIZE_M};
 
 /// Heights (metres, along the slope normal) sampled on a regular grid in the slope frame.
 ///
@@ -39,6 +39,14 @@ impl HeightGrid {
             return Err(TerrainError::Invalid(format!(
                 "height {} (row {}, column {}) is not finite",
                 heights[n],
+                n / samples[0],
+                n % samples[0]
+            )));
+        }
+        if let Some(n) = heights.iter().position(|h| h.abs() > MAX_TERRAIN_HEIGHT_M) {
+            return Err(TerrainError::Invalid(format!(
+                "height {} m (row {}, column {}) is more than {MAX_TERRAIN_HEIGHT_M} m off the slope plane",
+                crate::scenario::number(heights[n]),
                 n / samples[0],
                 n % samples[0]
             )));
@@ -162,6 +170,13 @@ pub(crate) fn check_shape(samples: [usize; 2], size_m: [f64; 2]) -> Result<(), T
         return Err(TerrainError::Invalid(format!(
             "the size {} m × {} m must be positive and finite",
             size_m[0], size_m[1]
+        )));
+    }
+    if size_m.iter().any(|s| *s > MAX_TERRAIN_SIZE_M) {
+        return Err(TerrainError::Invalid(format!(
+            "the size {} m × {} m is more than {MAX_TERRAIN_SIZE_M} m across",
+            crate::scenario::number(size_m[0]),
+            crate::scenario::number(size_m[1])
         )));
     }
     Ok(())

@@ -2,6 +2,23 @@
 //!
 //! Exit codes: 0 success, 1 an expectation failed, 2 bad input or a failed run.
 
+/// `println!` to standard output, without the panic on a closed pipe (see [`commands::stdout`]).
+macro_rules! outln {
+    () => {
+        $crate::commands::stdout(format_args!("\n"))?
+    };
+    ($($arg:tt)*) => {
+        $crate::commands::stdout(format_args!("{}\n", format_args!($($arg)*)))?
+    };
+}
+
+/// `print!` to standard output, as [`outln!`].
+macro_rules! out {
+    ($($arg:tt)*) => {
+        $crate::commands::stdout(format_args!($($arg)*))?
+    };
+}
+
 mod commands;
 
 use clap::{Parser, Subcommand};
@@ -63,8 +80,26 @@ fn main() -> ExitCode {
     match result {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", message(&e));
             ExitCode::from(2)
         }
     }
+}
+
+/// The error and its causes, `: `-separated, each said once. The library's errors write their
+/// cause into their own message (so a program that prints only the error still says why) and
+/// also hand it on as the source: a cause already in the text is not repeated.
+fn message(e: &anyhow::Error) -> String {
+    let mut text = String::new();
+    for cause in e.chain() {
+        let c = cause.to_string();
+        if c.is_empty() || text.contains(&c) {
+            continue;
+        }
+        if !text.is_empty() {
+            text.push_str(": ");
+        }
+        text.push_str(&c);
+    }
+    text
 }

@@ -65,30 +65,33 @@ pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
     }
     let _ = std::fs::remove_dir_all(&dir);
     let t = &scenario.timing;
-    println!(
+    outln!(
         "scenario: {} ({} s simulated)",
         scenario.name,
         scenario.duration_s()
     );
-    println!(
+    outln!(
         "dt_s: {}  solver substeps: {}  pgs iterations: {}",
-        t.dt_s, t.solver_iterations, t.pgs_iterations
+        t.dt_s,
+        t.solver_iterations,
+        t.pgs_iterations
     );
-    println!("runs: {}", rates.len());
-    println!("median steps_per_s: {:.0}", median(rates));
-    println!("median realtime_factor: {:.1}", median(factors));
+    outln!("runs: {}", rates.len());
+    outln!("median steps_per_s: {:.0}", median(rates));
+    outln!("median realtime_factor: {:.1}", median(factors));
     if args.recording {
         let (plain, recorded) = (median(plain_s), median(recorded_s));
-        println!("median wall_s without recording: {plain:.3}");
-        println!(
+        outln!("median wall_s without recording: {plain:.3}");
+        outln!(
             "median wall_s with recording (3D every {} s, plots every {} s): {recorded:.3}",
-            scenario.output.visual_period_s, scenario.output.log_period_s
+            scenario.output.visual_period_s,
+            scenario.output.log_period_s
         );
-        println!(
+        outln!(
             "recording overhead: {:.1} %",
             100.0 * (recorded / plain.max(1e-9) - 1.0)
         );
-        println!("recording size: {:.2} MB", rrd_bytes as f64 / 1e6);
+        outln!("recording size: {:.2} MB", rrd_bytes as f64 / 1e6);
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -120,15 +123,15 @@ fn sweep_throughput(
         let r = sweep::run(&sweep, &o)?;
         let wall = started.elapsed().as_secs_f64();
         let rate = r.ran as f64 / wall;
-        println!(
+        outln!(
             "{threads} thread(s): {} cases in {wall:.1} s: {rate:.3} cases/s",
             r.ran
         );
         rates.push(rate);
     }
     let _ = std::fs::remove_dir_all(&root);
-    println!("sweep: {} ({n} of its {total} cases)", sweep.name);
-    println!(
+    outln!("sweep: {} ({n} of its {total} cases)", sweep.name);
+    outln!(
         "speed-up on {jobs} threads: {:.2}x (machine: {} logical cores)",
         rates[1] / rates[0].max(1e-12),
         std::thread::available_parallelism().map_or(1, usize::from)

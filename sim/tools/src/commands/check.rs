@@ -34,15 +34,15 @@ pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
     opts.update_golden = args.update_golden;
     let outcome = check::run_all(&scenarios, &opts)?;
     for line in outcome.lines() {
-        println!("{line}");
+        outln!("{line}");
     }
     let (json, xml) = check::write_reports(&outcome, &args.report)?;
     for s in &outcome.scenarios {
         if let Some(g) = &s.golden_updated {
-            println!("golden trace rewritten: {g}");
+            outln!("golden trace rewritten: {g}");
         }
     }
-    println!(
+    outln!(
         "{} passed, {} failed, {} could not be checked, {} without expectations; {:.1} s; \
          reports: {}, {}",
         outcome.passed,

@@ -29,7 +29,7 @@ pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
         .eval(&inputs)
         .with_context(|| format!("evaluating {}", args.file.display()))?;
     for (var, value) in fis.outputs().iter().zip(&outputs) {
-        println!("{} = {value}", var.name);
+        outln!("{} = {value}", var.name);
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -120,7 +120,7 @@ pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
     let chassis = super::load_chassis(args.chassis.as_deref())?;
     let pose = pose_from_args(&chassis, &args.pose)?;
     let json = pose_json(&chassis, &pose, args.downhill.into());
-    println!("{}", serde_json::to_string_pretty(&json)?);
+    outln!("{}", serde_json::to_string_pretty(&json)?);
     Ok(ExitCode::SUCCESS)
 }
 

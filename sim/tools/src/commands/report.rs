@@ -29,6 +29,6 @@ pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
     let runs = std::env::temp_dir().join(format!("chassis_sim_report_{}", std::process::id()));
     let path = sim_tools::paper::write_comparison(&args.scenarios, &args.out, &runs, jobs.max(1))?;
     let _ = std::fs::remove_dir_all(&runs); // only the folder this command made
-    println!("{}", path.display());
+    outln!("{}", path.display());
     Ok(ExitCode::SUCCESS)
 }

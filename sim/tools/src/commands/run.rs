@@ -37,7 +37,7 @@ pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
         prepared.run_headless(&args.out)?
     };
     let json = serde_json::to_string_pretty(&summary)?;
-    println!("{json}");
+    outln!("{json}");
     Ok(match summary.status {
         sim::metrics::Status::Completed => ExitCode::SUCCESS,
         _ => {

@@ -72,7 +72,7 @@ pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
     };
     let rows = static_analysis(&chassis, &slope, turn, &angles(args.articulation_deg));
     if args.json {
-        println!(
+        outln!(
             "{}",
             serde_json::to_string_pretty(&serde_json::json!({
                 "chassis": chassis.source(),
@@ -83,14 +83,18 @@ pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
             }))?
         );
     } else {
-        print_table(&chassis, args, &rows);
+        print_table(&chassis, args, &rows)?;
     }
     Ok(ExitCode::SUCCESS)
 }
 
-fn print_table(chassis: &chassis_model::Chassis, args: &Args, rows: &[StaticRow]) {
+fn print_table(
+    chassis: &chassis_model::Chassis,
+    args: &Args,
+    rows: &[StaticRow],
+) -> std::io::Result<()> {
     let axis = chassis.tilt_axis(chassis_model::Side::from(args.uphill).opposite());
-    println!(
+    outln!(
         "{}: {}° side slope, uphill on the {}, turning {}; paper's tilt axis {}-{}",
         chassis.source(),
         args.slope_deg,
@@ -103,16 +107,34 @@ fn print_table(chassis: &chassis_model::Chassis, args: &Args, rows: &[StaticRow]
         axis[0].number,
         axis[1].number
     );
-    println!(
+    outln!(
         "{:>6} {:>8} {:>8} {:>6} {:>9} {:>9} {:>5} {:>9} {:>9} {:>9}",
-        "art°", "R_front", "r_cm", "h", "i_axis", "i_min", "edge", "v_level", "v_axis", "v_min"
+        "art°",
+        "R_front",
+        "r_cm",
+        "h",
+        "i_axis",
+        "i_min",
+        "edge",
+        "v_level",
+        "v_axis",
+        "v_min"
     );
-    println!(
+    outln!(
         "{:>6} {:>8} {:>8} {:>6} {:>9} {:>9} {:>5} {:>9} {:>9} {:>9}",
-        "", "m", "m", "m", "static", "static", "", "m/s", "m/s", "m/s"
+        "",
+        "m",
+        "m",
+        "m",
+        "static",
+        "static",
+        "",
+        "m/s",
+        "m/s",
+        "m/s"
     );
     for r in rows {
-        println!(
+        outln!(
             "{:>6.1} {:>8} {:>8} {:>6.3} {:>9.3} {:>9.3} {:>5} {:>9} {:>9} {:>9}",
             r.articulation_deg,
             r.front_radius_m.map_or("inf".into(), |v| format!("{v:.3}")),
@@ -126,14 +148,15 @@ fn print_table(chassis: &chassis_model::Chassis, args: &Args, rows: &[StaticRow]
             speed(r.v_slope_polygon_m_s),
         );
     }
-    println!();
-    println!(
+    outln!();
+    outln!(
         "i_axis, i_min: static index i = d/h about the paper's axis and the least over the support polygon."
     );
-    println!(
+    outln!(
         "v_level: the paper's bound v = sqrt(g*r*d/h) on level ground (r = r_cm; the paper gives {PAPER_BOUND_M_S} m/s for its chassis)."
     );
-    println!(
+    outln!(
         "v_axis, v_min: steady-turn speed on this slope at which i_axis, i_min reach zero (0 = unstable at rest)."
     );
+    Ok(())
 }

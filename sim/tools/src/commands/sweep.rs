@@ -1,6 +1,8 @@
 //! `chassis-sim sweep` and `chassis-sim merge`: a scenario over a grid of overrides and random
 //! draws, in parallel, resumable, in shards; shards combined. Exit 0 every case ran to the end,
-//! 1 a case diverged or could not run (the others are all recorded), 2 bad input.
+//! 1 a case diverged or could not run (the others are all recorded; counted over every selected
+//! case in the folder, those run before included), 2 bad input (a case that loads but whose
+//! every run is refused, as by a malformed chassis or rule base file, is bad input too).
 
 use anyhow::Context;
 use sim_tools::sweep::{self, Options, Progress, Shard, Sweep};
@@ -57,6 +59,9 @@ pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
     if args.quiet {
         opts.progress = Progress::Quiet;
     }
+    if let Some(font) = &args.font {
+        sim_tools::plot::use_font(Some(font))?;
+    }
     let r = sweep::run(&sweep, &opts)?;
     let throughput = if r.wall_s > 0.0 {
         r.ran as f64 / r.wall_s
@@ -67,7 +72,7 @@ pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
         .shard
         .map(|s| format!(" (shard {}/{})", s.index, s.count))
         .unwrap_or_default();
-    println!(
+    outln!(
         "{}: {} of {} cases{shard}: {} run now ({} diverged, {} could not run), {} already done; \
          {:.1} s, {throughput:.2} cases/s on {} threads",
         sweep.name,
@@ -81,18 +86,42 @@ pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
         opts.jobs
     );
     if r.left > 0 {
-        println!(
+        outln!(
             "{} cases left (--max-cases): run the same command again to go on",
             r.left
         );
     }
     if let Some(note) = &r.map_note {
-        println!("map not drawn: {note}");
+        outln!("map not drawn: {note}");
     }
     for f in &r.files {
-        println!("wrote {}", f.display());
+        outln!("wrote {}", f.display());
     }
-    Ok(ExitCode::from(if r.failed + r.errors > 0 { 1 } else { 0 }))
+    if let Some((id, why)) = &r.first_error {
+        if r.recorded_errors == r.selected {
+            anyhow::bail!(
+                "{}: no case of the sweep could run; case {id}: {why}",
+                args.file.display()
+            );
+        }
+        eprintln!(
+            "{} of the {} cases could not run; the first, case {id}: {why}",
+            r.recorded_errors, r.selected
+        );
+    }
+    if r.recorded_failed > 0 {
+        eprintln!(
+            "{} of the {} cases diverged (results.csv has their status)",
+            r.recorded_failed, r.selected
+        );
+    }
+    Ok(ExitCode::from(
+        if r.recorded_failed + r.recorded_errors > 0 {
+            1
+        } else {
+            0
+        },
+    ))
 }
 
 #[derive(Debug, clap::Args)]
@@ -111,19 +140,22 @@ pub struct MergeArgs {
 /// Exit 0 every case of the sweep is in the inputs, 1 some are missing (what is there is
 /// written), 2 bad input.
 pub fn merge(args: &MergeArgs) -> anyhow::Result<ExitCode> {
+    if let Some(font) = &args.font {
+        sim_tools::plot::use_font(Some(font))?;
+    }
     let r = sweep::merge(&args.dirs, &args.out, args.font.as_deref())
         .context("merging sweep outputs")?;
-    println!(
+    outln!(
         "{} of {} cases from {} folders",
         r.cases,
         r.case_count,
         args.dirs.len()
     );
     if let Some(note) = &r.map_note {
-        println!("map not drawn: {note}");
+        outln!("map not drawn: {note}");
     }
     for f in &r.files {
-        println!("wrote {}", f.display());
+        outln!("wrote {}", f.display());
     }
     if r.missing.is_empty() {
         Ok(ExitCode::SUCCESS)

@@ -4,7 +4,7 @@
 use super::record::same_result;
 use super::results::write_outputs;
 use super::store::{
-    MANIFEST_FILE, claim_dir, read_manifest, read_records, record_path, same_sweep,
+    MANIFEST_FILE, claim_dir, lock_dir, read_manifest, read_records, record_path, same_sweep,
 };
 use super::{CaseRecord, SweepRunError};
 use sim::record::write_atomically;
@@ -55,6 +55,7 @@ pub fn merge(
             }
         }
     }
+    let _lock = lock_dir(out)?;
     claim_dir(out, &manifest)?;
     // The description's bytes as the shards wrote them (all alike: same fingerprint).
     let mpath = out.join(MANIFEST_FILE);

@@ -64,6 +64,11 @@ pub enum SweepRunError {
         expected: String,
         found: String,
     },
+    #[error(
+        "{}: another sweep or merge is writing this folder now; wait for it, or give another --out",
+        dir.display()
+    )]
+    Busy { dir: PathBuf },
     #[error("{}: {message}", path.display())]
     Read { path: PathBuf, message: String },
     #[error("writing {}: {source}", path.display())]

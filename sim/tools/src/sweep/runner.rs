@@ -7,7 +7,7 @@ use super::progress::{Progress, ProgressView};
 use super::record::{CaseRecord, CaseStatus};
 use super::results::{RESULTS_FILE, results_csv, write_outputs};
 use super::store::{
-    FORMAT, Manifest, fingerprint, prepare_dir, read_manifest, read_records, record_path,
+    FORMAT, Manifest, fingerprint, lock_dir, prepare_dir, read_manifest, read_records, record_path,
 };
 use super::{Case, Sweep, SweepRunError};
 use crate::batch;
@@ -100,6 +100,12 @@ pub struct SweepOutcome {
     /// Among the cases run now: failed (diverged) and error (could not run).
     pub failed: usize,
     pub errors: usize,
+    /// Among all the selected cases recorded in the folder, those run now and those run before:
+    /// failed and error. A sweep run again over a folder with failures still reports them.
+    pub recorded_failed: usize,
+    pub recorded_errors: usize,
+    /// Why the first selected case that could not run could not (by case id), if one could not.
+    pub first_error: Option<(usize, String)>,
     pub wall_s: f64,
     /// Files written at the end.
     pub files: Vec<PathBuf>,
@@ -156,6 +162,7 @@ pub fn run(sweep: &Sweep, opts: &Options) -> Result<SweepOutcome, SweepRunError>
         sweep: sweep.clone(),
     };
     let dir = &opts.out_dir;
+    let _lock = lock_dir(dir)?;
     prepare_dir(dir, &manifest)?;
 
     let mut done = read_records(dir, &fp)?;
@@ -237,7 +244,15 @@ pub fn run(sweep: &Sweep, opts: &Options) -> Result<SweepOutcome, SweepRunError>
     // From the description as stored, as a merge reads it, so the two write the same bytes.
     let stored = read_manifest(dir)?.sweep;
     let (files, map_note) = write_outputs(dir, &stored, &st.records, opts.font.as_deref())?;
+    let recorded = || selected.iter().filter_map(|c| st.records.get(&c.id));
+    let count = |status| recorded().filter(|r| r.status == status).count();
+    let first_error = recorded()
+        .find(|r| r.status == CaseStatus::Error)
+        .map(|r| (r.case.id, r.error.clone().unwrap_or_default()));
     Ok(SweepOutcome {
+        recorded_failed: count(CaseStatus::Failed),
+        recorded_errors: count(CaseStatus::Error),
+        first_error,
         selected: selected.len(),
         ran: todo.len(),
         skipped,

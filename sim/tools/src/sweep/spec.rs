@@ -531,15 +531,19 @@ fn range(r: &RangeFile) -> Result<Vec<Value>, String> {
         if *step <= 0 || to < from {
             return Err("needs step > 0 and to >= from".into());
         }
-        let n = (to - from) / step + 1;
-        if (to - from) % step != 0 {
+        // In 128 bits: `to - from` of two 64-bit integers can overflow 64.
+        let span = i128::from(*to) - i128::from(*from);
+        let step128 = i128::from(*step);
+        if span % step128 != 0 {
             return Err(format!(
                 "`to` = {to} is not a whole number of steps from {from}"
             ));
         }
-        if n as usize > MAX_CASES {
+        let n = span / step128 + 1;
+        if n > MAX_CASES as i128 {
             return Err(format!("more than {MAX_CASES} values"));
         }
+        let n = n as i64;
         return Ok((0..n).map(|i| Value::Integer(from + i * step)).collect());
     }
     let num = |v: &Value, k: &str| match v {
@@ -576,6 +580,15 @@ fn check_distribution(d: &Distribution, at: &str, problems: &mut Vec<Problem>) {
         Distribution::Uniform { low, high } => {
             if !(low.is_finite() && high.is_finite() && low < high) {
                 problems.push(Problem::new(at, "uniform needs finite low < high"));
+            } else if !(high - low).is_finite() {
+                problems.push(Problem::new(
+                    at,
+                    format!(
+                        "uniform's span high - low = {} - ({}) is not a finite number",
+                        sim::scenario::number(*high),
+                        sim::scenario::number(*low)
+                    ),
+                ));
             }
         }
         Distribution::Normal { mean, sd, min, max } => {

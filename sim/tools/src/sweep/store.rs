@@ -73,6 +73,39 @@ pub fn record_path(dir: &Path, id: usize) -> PathBuf {
     dir.join(CASES_DIR).join(format!("{id:06}.json"))
 }
 
+/// The lock file that marks a folder as in use by a running sweep or merge.
+pub const LOCK_FILE: &str = ".lock";
+
+/// A sweep folder held by this process until dropped: an exclusive lock on its `.lock` file,
+/// which the system releases however the process ends (a killed run leaves no stale lock).
+#[derive(Debug)]
+pub(super) struct FolderLock {
+    _file: std::fs::File,
+}
+
+/// Make `dir` and take its lock; a folder another sweep or merge is writing is refused.
+pub(super) fn lock_dir(dir: &Path) -> Result<FolderLock, SweepRunError> {
+    let write_err = |path: &Path| {
+        let path = path.to_path_buf();
+        move |source| SweepRunError::Write { path, source }
+    };
+    std::fs::create_dir_all(dir).map_err(write_err(dir))?;
+    let path = dir.join(LOCK_FILE);
+    let file = std::fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(&path)
+        .map_err(write_err(&path))?;
+    match file.try_lock() {
+        Ok(()) => Ok(FolderLock { _file: file }),
+        Err(std::fs::TryLockError::WouldBlock) => Err(SweepRunError::Busy {
+            dir: dir.to_path_buf(),
+        }),
+        Err(std::fs::TryLockError::Error(source)) => Err(SweepRunError::Write { path, source }),
+    }
+}
+
 /// Make the folder, or check that it holds this sweep; write the manifest.
 pub(super) fn prepare_dir(dir: &Path, manifest: &Manifest) -> Result<(), SweepRunError> {
     let mpath = dir.join(MANIFEST_FILE);
