@@ -9,6 +9,11 @@ const MIN_INCLUDED_ANGLE_DEG: f64 = 5.0;
 /// Body masses must add up to the full load within this.
 const MASS_TOLERANCE_KG: f64 = 0.5;
 
+/// The largest magnitude of any number in a description, in its SI unit. The largest real
+/// values are the oil's and the lines' bulk moduli, about 1.5e9 Pa; a value far beyond is a slip
+/// of the exponent (`1e308` for `0.308`), and would reach the physics engine as an infinity.
+const MAX_MAGNITUDE: f64 = 1e12;
+
 #[derive(Default)]
 struct Checker {
     problems: Vec<Problem>,
@@ -23,11 +28,17 @@ impl Checker {
     }
 
     fn finite(&mut self, key: &str, v: f64) -> bool {
-        if v.is_finite() {
-            true
-        } else {
+        if !v.is_finite() {
             self.fail(key, format!("must be a finite number, found {v}"));
             false
+        } else if v.abs() > MAX_MAGNITUDE {
+            self.fail(
+                key,
+                format!("{v:e} is no size of this machine (every value is below {MAX_MAGNITUDE:e} in SI units)"),
+            );
+            false
+        } else {
+            true
         }
     }
 
@@ -274,13 +285,25 @@ pub fn problems(d: &ChassisDescription) -> Vec<Problem> {
         }
     }
 
+    for (key, mount) in [
+        ("rear_leg.cylinder", &d.rear_leg.cylinder),
+        ("front_leg.cylinder", &d.front_leg.cylinder),
+        ("bogie.cylinder", &d.bogie.cylinder),
+    ] {
+        c.finite_all(&format!("{key}.base_m"), &mount.base_m);
+        c.finite_all(&format!("{key}.rod_end_m"), &mount.rod_end_m);
+    }
+    c.positive("full_load_mass_kg", d.full_load_mass_kg);
+
     tyres(&mut c, d);
 
     // The mechanisms only make sense once their inputs are sane.
     if c.problems.is_empty() {
         mechanisms(&mut c, d);
         let total = total_mass(d);
-        if (total - d.full_load_mass_kg).abs() > MASS_TOLERANCE_KG {
+        // Written so a NaN on either side fails too.
+        let agrees = (total - d.full_load_mass_kg).abs() <= MASS_TOLERANCE_KG;
+        if !agrees {
             c.fail(
                 "full_load_mass_kg",
                 format!(

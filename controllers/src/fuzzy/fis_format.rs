@@ -318,7 +318,19 @@ impl SystemInfo {
             ));
         }
         let num_samples = match keys.optional("NumSamplePoints") {
-            Some(e) => keys.count_of(e)?,
+            Some(e) => {
+                let n = keys.count_of(e)?;
+                if !(2..=super::MAX_NUM_SAMPLES).contains(&n) {
+                    return Err(parse_error(
+                        keys.location(e),
+                        format!(
+                            "NumSamplePoints needs 2..={} points, got {n}",
+                            super::MAX_NUM_SAMPLES
+                        ),
+                    ));
+                }
+                n
+            }
             None => DEFAULT_NUM_SAMPLES,
         };
         let methods = Methods {

@@ -143,13 +143,16 @@ pub(crate) fn parse(text: &str) -> Result<Fis, FisError> {
 /// The parser's message already names unknown or missing keys; the line it points at names
 /// the key of a wrongly typed value.
 fn syntax_error(text: &str, e: &toml::de::Error) -> FisError {
+    // A missing key's span is the whole table that lacks it: its first line (a comment,
+    // often) is no place to point at.
+    let missing = e.message().trim_start().starts_with("missing field");
     let location = match e.span() {
-        Some(span) => {
+        Some(span) if !missing => {
             let line = text[..span.start].matches('\n').count() + 1;
             let src = text.lines().nth(line - 1).unwrap_or("").trim();
             format!("line {line} `{src}`")
         }
-        None => "file".to_string(),
+        _ => "file".to_string(),
     };
     FisError::Parse {
         file: super::error::IN_MEMORY.to_string(),

@@ -162,9 +162,28 @@ pub fn parse_document(text: &str, file: &str) -> Result<Table, ScenarioError> {
             file: file.to_owned(),
             line,
             column,
-            message: e.message().trim().to_owned(),
+            message: plain_syntax(e.message().trim()),
         }
     })
+}
+
+/// The TOML reader's words for an integer it cannot hold, in the format's: TOML integers are
+/// 64-bit signed.
+fn plain_syntax(message: &str) -> String {
+    if let Some(rest) = message.strip_prefix("invalid type: integer ")
+        && rest.contains(" as i128")
+    {
+        let number = rest.split(' ').next().unwrap_or_default();
+        return format!(
+            "the integer {number} is out of TOML's range ({}..={})",
+            i64::MIN,
+            i64::MAX
+        );
+    }
+    if message.contains("value was too large") || message.contains("value was too small") {
+        return format!("{message}: TOML integers are {}..={}", i64::MIN, i64::MAX);
+    }
+    message.to_owned()
 }
 
 /// 1-based line and column (in characters) of a byte offset.
@@ -194,7 +213,7 @@ pub(crate) fn deserialize(table: &Table) -> Result<Scenario, Vec<Problem>> {
         Ok(s) => Ok(s),
         Err(e) => {
             let (path, message) = (key_path(e.path()), e.inner().message().to_owned());
-            let message = name_expected(table, &path, &message).unwrap_or(message);
+            let message = name_expected::<Scenario>(table, &path, &message).unwrap_or(message);
             Err(diagnose_tagged(table, &path).unwrap_or_else(|| vec![problem(&path, &message)]))
         }
     }
@@ -205,23 +224,75 @@ pub(crate) fn deserialize(table: &Table) -> Result<Scenario, Vec<Problem>> {
 pub fn deserialize_strict<T: DeserializeOwned>(table: &Table) -> Result<T, Problem> {
     serde_path_to_error::deserialize::<_, T>(table.clone()).map_err(|e| {
         let (path, message) = (key_path(e.path()), e.inner().message().to_owned());
-        let message = name_expected(table, &path, &message).unwrap_or(message);
+        let message = name_expected::<T>(table, &path, &message).unwrap_or(message);
         problem(&path, &message)
     })
 }
 
-/// A key that takes one of a few names (`turn = "uphill"`) given something else: the TOML
-/// reader says "expected string only, found unit variant", which names neither what was wanted
-/// nor what was found. Said plainly, with the value found.
-fn name_expected(table: &Table, path: &str, message: &str) -> Option<String> {
+/// Two serde answers that name neither what was wanted nor what was found, said plainly with the
+/// value found: a key that takes one of a few names (`turn = "uphill"`) given something else
+/// ("expected string only, found unit variant"; the names are learnt by reading the table again
+/// as `T` with a name that is none of them), and a table that takes exactly one of its keys given
+/// several ("wanted exactly 1 element, more than 1 element").
+fn name_expected<T: DeserializeOwned>(table: &Table, path: &str, message: &str) -> Option<String> {
+    let found = value_at(table, path)?;
+    if message.contains("wanted exactly 1 element") {
+        let keys: Vec<String> = found.as_table()?.keys().map(|k| format!("`{k}`")).collect();
+        return Some(format!(
+            "takes exactly one of its keys, found {}: {}",
+            keys.len(),
+            keys.join(", ")
+        ));
+    }
     if !(message.contains("unit variant") || message.contains("string only")) {
         return None;
     }
-    let found = value_at(table, path)?;
+    let names = names_at::<T>(table, path).map_or_else(String::new, |n| format!(" ({n})"));
     Some(format!(
-        "expected one of its names as a string (in quotes), found {} ({found})",
+        "expected one of its names as a string{names}, found {} ({found})",
         a_type(found)
     ))
+}
+
+/// The names a key takes, as serde lists them for a name it does not know: "`uphill` or
+/// `downhill`".
+fn names_at<T: DeserializeOwned>(table: &Table, path: &str) -> Option<String> {
+    const NONE_OF_THEM: &str = "\u{1}";
+    let mut probe = table.clone();
+    *value_at_mut(&mut probe, path)? = Value::String(NONE_OF_THEM.into());
+    let err = serde_path_to_error::deserialize::<_, T>(probe).err()?;
+    let message = err.inner().message().to_owned();
+    let (_, names) = message.split_once(", expected ")?;
+    Some(names.replace("one of ", ""))
+}
+
+fn value_at_mut<'t>(table: &'t mut Table, path: &str) -> Option<&'t mut Value> {
+    let mut segments = path.split('.');
+    let first = segments.next()?;
+    let (name, indices) = split_indices(first);
+    let mut v = table.get_mut(name)?;
+    v = index_into_mut(v, indices)?;
+    for segment in segments {
+        let (name, indices) = split_indices(segment);
+        v = v.as_table_mut()?.get_mut(name)?;
+        v = index_into_mut(v, indices)?;
+    }
+    Some(v)
+}
+
+fn index_into_mut<'v>(mut v: &'v mut Value, indices: &str) -> Option<&'v mut Value> {
+    for index in indices.split(['[', ']']).filter(|s| !s.is_empty()) {
+        v = v.as_array_mut()?.get_mut(index.parse::<usize>().ok()?)?;
+    }
+    Some(v)
+}
+
+/// `name[2][0]` as `("name", "[2][0]")`.
+fn split_indices(segment: &str) -> (&str, &str) {
+    match segment.find('[') {
+        Some(i) => (&segment[..i], &segment[i..]),
+        None => (segment, ""),
+    }
 }
 
 /// The value at a key path as [`key_path`] writes it (`a.b[2].c`).
@@ -339,10 +410,13 @@ fn plain_message(message: &str) -> String {
 }
 
 fn plain_expected(expected: &str) -> String {
+    let at_most = |max: u64| format!("a non-negative integer up to {max}");
     match expected {
         "f64" | "f32" => "a number".to_owned(),
-        "u64" | "u32" | "u16" | "u8" | "usize" => "a non-negative integer".to_owned(),
-        e if e.starts_with("u32") || e.starts_with("u64") => "a non-negative integer".to_owned(),
+        "u8" => at_most(u8::MAX.into()),
+        "u16" => at_most(u16::MAX.into()),
+        e if e.starts_with("u32") => at_most(u32::MAX.into()),
+        e if e.starts_with("u64") || e == "usize" => "a non-negative integer".to_owned(),
         "path string" => "a path (string)".to_owned(),
         e if e.starts_with("struct ") || e.starts_with("internally tagged enum") => {
             "a table".to_owned()
@@ -471,7 +545,7 @@ fn check<T: DeserializeOwned>(rest: &Table) -> Option<Vec<Problem>> {
     let message = err.inner().message();
     let first = problem(
         &path,
-        &name_expected(rest, &path, message).unwrap_or_else(|| message.to_owned()),
+        &name_expected::<T>(rest, &path, message).unwrap_or_else(|| message.to_owned()),
     );
     let fields = struct_fields::<T>();
     if !first.message.starts_with("unknown key") || fields.is_empty() {

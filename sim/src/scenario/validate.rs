@@ -144,6 +144,15 @@ pub(crate) fn validate(s: &Scenario, limits: &Limits) -> Result<(), Vec<Problem>
     for p in s.controller.validate() {
         c.fail(&p.key, p.message);
     }
+    // A rule base is read when the controller is built; a missing one is named by its key here.
+    // (An FMU is not: the shipped FMU example names one that is built on demand.)
+    // Loading made it absolute; one still relative (a scenario built in code) is resolved by
+    // the controller against its own folder.
+    if let super::ControllerConfig::Fuzzy(f) = &s.controller
+        && f.rule_base.is_absolute()
+    {
+        c.file("controller.rule_base", &f.rule_base);
+    }
     let dt = s.timing.dt_s;
     c.range("timing.dt_s", dt, 1e-5, 0.01);
     if !(1..=64).contains(&s.timing.solver_iterations) {

@@ -58,7 +58,7 @@ pub fn parse_height_text(text: &str, file: &str) -> Result<HeightGrid, TerrainEr
         s.parse::<f64>().ok().filter(|v| v.is_finite() && *v > 0.0)
     })
     .map_err(|m| err(line, format!("{m} (metres, > 0)")))?;
-    super::grid::check_shape(samples, size_m).map_err(|e| err(line, e.to_string()))?;
+    super::grid::check_shape(samples, size_m).map_err(|e| err(line, e.problem()))?;
 
     let [nx, ny] = samples;
     let mut heights = Vec::with_capacity(nx * ny);
@@ -100,7 +100,7 @@ pub fn parse_height_text(text: &str, file: &str) -> Result<HeightGrid, TerrainEr
             format!("the file ends after {rows} rows, the header gives {ny}"),
         ));
     }
-    HeightGrid::new(samples, size_m, heights).map_err(|e| err(last_line, e.to_string()))
+    HeightGrid::new(samples, size_m, heights).map_err(|e| err(last_line, e.problem()))
 }
 
 /// The grid as height-file text, `comment` (may be several lines) at the top. Heights are written

@@ -60,6 +60,16 @@ pub enum TerrainError {
     Invalid(String),
 }
 
+impl TerrainError {
+    /// The problem alone, without the file or the `terrain:` it is prefixed with.
+    pub fn problem(&self) -> String {
+        match self {
+            Self::Invalid(message) => message.clone(),
+            other => other.to_string(),
+        }
+    }
+}
+
 /// The slope and what lies on it: frozen once built, every query pure and deterministic.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Terrain {
