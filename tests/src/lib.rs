@@ -3,6 +3,7 @@
 //! controller FMUs of `assets/fmu/` from C for the tests and the examples.
 
 pub mod fmu;
+pub mod mutate;
 
 use chassis_model::Chassis;
 use sim::metrics::Summary;

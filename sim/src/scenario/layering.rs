@@ -267,24 +267,26 @@ fn names_at<T: DeserializeOwned>(table: &Table, path: &str) -> Option<String> {
 }
 
 fn value_at_mut<'t>(table: &'t mut Table, path: &str) -> Option<&'t mut Value> {
-    let mut segments = path.split('.');
-    let first = segments.next()?;
-    let (name, indices) = split_indices(first);
+    let mut segments = path.split('.').map(split_indices);
+    let (name, indices) = segments.next()?;
     let mut v = table.get_mut(name)?;
-    v = index_into_mut(v, indices)?;
-    for segment in segments {
-        let (name, indices) = split_indices(segment);
-        v = v.as_table_mut()?.get_mut(name)?;
-        v = index_into_mut(v, indices)?;
+    for (name, indices) in std::iter::once(("", indices)).chain(segments) {
+        if !name.is_empty() {
+            v = v.as_table_mut()?.get_mut(name)?;
+        }
+        for i in array_indices(indices) {
+            v = v.as_array_mut()?.get_mut(i?)?;
+        }
     }
     Some(v)
 }
 
-fn index_into_mut<'v>(mut v: &'v mut Value, indices: &str) -> Option<&'v mut Value> {
-    for index in indices.split(['[', ']']).filter(|s| !s.is_empty()) {
-        v = v.as_array_mut()?.get_mut(index.parse::<usize>().ok()?)?;
-    }
-    Some(v)
+/// The indices of `[2][0]`, each `None` if it is not a number.
+fn array_indices(indices: &str) -> impl Iterator<Item = Option<usize>> + '_ {
+    indices
+        .split(['[', ']'])
+        .filter(|s| !s.is_empty())
+        .map(|i| i.parse().ok())
 }
 
 /// `name[2][0]` as `("name", "[2][0]")`.
@@ -297,23 +299,18 @@ fn split_indices(segment: &str) -> (&str, &str) {
 
 /// The value at a key path as [`key_path`] writes it (`a.b[2].c`).
 fn value_at<'t>(table: &'t Table, path: &str) -> Option<&'t Value> {
-    let mut here: Option<&Value> = None;
-    for segment in path.split('.') {
-        let (name, indices) = match segment.find('[') {
-            Some(i) => (&segment[..i], &segment[i..]),
-            None => (segment, ""),
-        };
-        let mut v = match here {
-            None => table.get(name)?,
-            Some(Value::Table(t)) => t.get(name)?,
-            Some(_) => return None,
-        };
-        for index in indices.split(['[', ']']).filter(|s| !s.is_empty()) {
-            v = v.as_array()?.get(index.parse::<usize>().ok()?)?;
+    let mut segments = path.split('.').map(split_indices);
+    let (name, indices) = segments.next()?;
+    let mut v = table.get(name)?;
+    for (name, indices) in std::iter::once(("", indices)).chain(segments) {
+        if !name.is_empty() {
+            v = v.as_table()?.get(name)?;
         }
-        here = Some(v);
+        for i in array_indices(indices) {
+            v = v.as_array()?.get(i?)?;
+        }
     }
-    here
+    Some(v)
 }
 
 /// Keys of a scenario that hold file paths (dotted, from the top of the file).

@@ -72,11 +72,10 @@ fn a_killed_run_leaves_the_previous_results_or_the_new_ones_never_a_mix() {
     let root = scratch("chassis_sim_killed_run");
     let (old_dir, new_dir, out) = (root.join("old"), root.join("new"), root.join("out"));
     // The two complete sets: a short park, and a longer one whose run is then killed.
-    let args = |d: &str, dir: &Path| park(d, dir);
-    let a: Vec<String> = args("0.5", &old_dir);
+    let a: Vec<String> = park("0.5", &old_dir);
     assert!(quietly(&a));
     let began = Instant::now();
-    let b: Vec<String> = args("4", &new_dir);
+    let b: Vec<String> = park("4", &new_dir);
     assert!(quietly(&b));
     let wall = began.elapsed();
     let (old, new) = (set_of(&old_dir), set_of(&new_dir));
@@ -86,9 +85,9 @@ fn a_killed_run_leaves_the_previous_results_or_the_new_ones_never_a_mix() {
     let mut seen_new = 0;
     for share in [0.0, 0.05, 0.2, 0.4, 0.6, 0.8, 0.9, 0.97, 1.05] {
         let _ = std::fs::remove_dir_all(&out);
-        assert!(quietly(&args("0.5", &out)));
+        assert!(quietly(&park("0.5", &out)));
         let mut child = chassis_sim()
-            .args(args("4", &out))
+            .args(park("4", &out))
             .stdout(Stdio::null())
             .stderr(Stdio::null())
             .spawn()
@@ -118,7 +117,7 @@ fn a_killed_run_leaves_the_previous_results_or_the_new_ones_never_a_mix() {
         "old {seen_old}, new {seen_new}"
     );
     // No staging folder is left beside the output once a later run has started.
-    assert!(quietly(&args("0.5", &out)));
+    assert!(quietly(&park("0.5", &out)));
     let leftovers: Vec<_> = std::fs::read_dir(&root)
         .expect("listable")
         .filter_map(Result::ok)
@@ -342,17 +341,15 @@ fn two_sweeps_into_one_folder_do_not_mix() {
     let still_running = first.try_wait().expect("waitable").is_none();
     let status = first.wait().expect("ends");
     assert!(status.success());
-    if still_running {
-        assert_eq!(second.status.code(), Some(2), "{}", stderr(&second));
-        assert!(
-            stderr(&second).contains("another sweep"),
-            "{}",
-            stderr(&second)
-        );
-    }
     assert!(
         still_running,
         "the first sweep ended before the second started: make it longer"
+    );
+    assert_eq!(second.status.code(), Some(2), "{}", stderr(&second));
+    assert!(
+        stderr(&second).contains("another sweep"),
+        "{}",
+        stderr(&second)
     );
 }
 

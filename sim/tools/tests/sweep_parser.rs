@@ -8,13 +8,12 @@
 //! draws happen there) and the first case's scenario is loaded from the base file with the
 //! case's overrides, as the runner does before it runs anything.
 
+use chassis_tests::mutate::{Extreme, config, guarded, mutated, mutations};
 use chassis_tests::repo;
 use proptest::prelude::*;
-use proptest::sample::{Index, select};
-use proptest::test_runner::{Config, RngAlgorithm, RngSeed, TestCaseError};
+use proptest::sample::select;
+use proptest::test_runner::TestCaseError;
 use sim_tools::sweep::Sweep;
-use std::sync::mpsc::{self, RecvTimeoutError};
-use std::time::Duration;
 
 /// Cases per property over a mutated sweep file: a millisecond or two each in the dev profile
 /// (the first case's base scenario is read from disk); the whole file takes about 2 s.
@@ -23,61 +22,6 @@ const MUTATED_CASES: u32 = 512;
 const GENERATED_CASES: u32 = 1024;
 /// Cases over arbitrary text: most are refused at the first character.
 const RANDOM_CASES: u32 = 256;
-
-/// The same draws on every run and machine, no `proptest-regressions` files, a bounded shrink.
-fn config(cases: u32) -> Config {
-    Config {
-        cases,
-        failure_persistence: None,
-        rng_algorithm: RngAlgorithm::ChaCha,
-        rng_seed: RngSeed::Fixed(0x5eed_5eee9),
-        max_shrink_iters: 512,
-        max_shrink_time: 30_000,
-        ..Config::default()
-    }
-}
-
-/// The stack of the binary's main thread on Linux, where `chassis-sim sweep` reads the file.
-const STACK_BYTES: usize = 8 << 20;
-/// Far beyond any parse of these inputs (milliseconds), even on a loaded machine.
-const DEADLINE: Duration = Duration::from_secs(20);
-
-/// Run `check` on a thread of its own; a panic or a missed deadline fails the case.
-fn guarded<F>(check: F) -> Result<(), TestCaseError>
-where
-    F: FnOnce() -> Result<(), String> + Send + 'static,
-{
-    let (tx, rx) = mpsc::channel();
-    let worker = std::thread::Builder::new()
-        .name("the sweep parser".into())
-        .stack_size(STACK_BYTES)
-        .spawn(move || {
-            let _ = tx.send(check());
-        })
-        .map_err(|e| TestCaseError::fail(format!("cannot start a thread: {e}")))?;
-    match rx.recv_timeout(DEADLINE) {
-        Ok(answer) => {
-            let _ = worker.join();
-            answer.map_err(TestCaseError::fail)
-        }
-        Err(RecvTimeoutError::Timeout) => Err(TestCaseError::fail(format!(
-            "no answer within {DEADLINE:?} (the worker is left running)"
-        ))),
-        Err(RecvTimeoutError::Disconnected) => {
-            let message = match worker.join() {
-                Err(payload) => payload
-                    .downcast_ref::<&str>()
-                    .map(|s| (*s).to_owned())
-                    .or_else(|| payload.downcast_ref::<String>().cloned())
-                    .unwrap_or_else(|| "(a payload that is not text)".to_owned()),
-                Ok(()) => "the worker ended without an answer".to_owned(),
-            };
-            Err(TestCaseError::fail(format!(
-                "the sweep parser panicked: {message}"
-            )))
-        }
-    }
-}
 
 const SWEEP_FILE: &str = "mutated.sweep.toml";
 
@@ -93,7 +37,7 @@ fn names_file(message: &str) -> Result<(), String> {
 /// Parse `text` as a sweep file in `scenarios/sweeps/`; expand one that loads.
 fn check_sweep(text: String) -> Result<(), TestCaseError> {
     let base = repo("scenarios/sweeps");
-    guarded(move || {
+    guarded("the sweep parser", move || {
         let sweep = match Sweep::from_str_with_base(&text, SWEEP_FILE, &base) {
             Ok(sweep) => sweep,
             Err(e) => return names_file(&e.to_string()),
@@ -113,198 +57,6 @@ fn check_sweep(text: String) -> Result<(), TestCaseError> {
         }
         Ok(())
     })
-}
-
-// ---------------------------------------------------------------------------------------------
-// Extreme values and mutations (as in tests/tests/parsers.rs).
-
-/// A value put in place of a number or into an inserted line; long ones built on use.
-#[derive(Debug, Clone, Copy)]
-enum Extreme {
-    Text(&'static str),
-    /// A 40 000-digit integer.
-    Digits,
-    /// An array nested 10 000 levels deep.
-    DeepArray,
-    /// An inline table nested 10 000 levels deep.
-    DeepTable,
-    /// A key of 40 000 dotted names.
-    DottedKey,
-}
-
-impl Extreme {
-    fn text(self) -> String {
-        match self {
-            Self::Text(t) => t.to_owned(),
-            Self::Digits => "9".repeat(40_000),
-            Self::DeepArray => format!("{}{}", "[".repeat(10_000), "]".repeat(10_000)),
-            Self::DeepTable => format!("{}1{}", "{ a = ".repeat(10_000), " }".repeat(10_000)),
-            Self::DottedKey => vec!["a"; 40_000].join("."),
-        }
-    }
-}
-
-const EXTREMES: &[Extreme] = &[
-    Extreme::Text("1e308"),
-    Extreme::Text("-1e308"),
-    Extreme::Text("1.7976931348623157e308"),
-    Extreme::Text("nan"),
-    Extreme::Text("inf"),
-    Extreme::Text("-inf"),
-    Extreme::Text("0"),
-    Extreme::Text("-0"),
-    Extreme::Text("0.0"),
-    Extreme::Text("-0.0"),
-    Extreme::Text("1e-308"),
-    Extreme::Text("5e-324"),
-    Extreme::Text("-1"),
-    Extreme::Text("1"),
-    Extreme::Text("2"),
-    Extreme::Text("4294967295"),
-    Extreme::Text("4294967296"),
-    Extreme::Text("100001"),
-    Extreme::Text("9223372036854775807"),
-    Extreme::Text("-9223372036854775808"),
-    Extreme::Text("9223372036854775808"),
-    Extreme::Text(""),
-    Extreme::Text("\"text\""),
-    Extreme::Text("true"),
-    Extreme::Text("[]"),
-    Extreme::Text("{}"),
-    Extreme::Digits,
-    Extreme::DeepArray,
-    Extreme::DeepTable,
-    Extreme::DottedKey,
-];
-
-const FLIPS: &[char] = &[
-    '[', ']', '{', '}', '"', '\'', '=', '.', ',', '\n', '#', '-', '0', '9', 'e', ' ', '\\', '\0',
-    'é', '\u{feff}',
-];
-
-#[derive(Debug, Clone)]
-enum Mutation {
-    DeleteLine(Index),
-    DuplicateLine(Index),
-    CopyLine {
-        from: Index,
-        to: Index,
-    },
-    InsertLine {
-        at: Index,
-        template: &'static str,
-        value: Extreme,
-    },
-    FlipChar(Index, char),
-    ReplaceNumber(Index, Extreme),
-    /// What follows the `=` of a `key = value` line replaced.
-    ReplaceValue(Index, Extreme),
-    Truncate(Index),
-}
-
-impl Mutation {
-    fn apply(&self, text: &str) -> String {
-        let mut lines: Vec<String> = text.lines().map(str::to_owned).collect();
-        match self {
-            Self::ReplaceValue(i, value) => {
-                let keyed: Vec<usize> = (0..lines.len())
-                    .filter(|&k| lines[k].contains('='))
-                    .collect();
-                if keyed.is_empty() {
-                    return text.to_owned();
-                }
-                let k = keyed[i.index(keyed.len())];
-                let key = lines[k]
-                    .split_once('=')
-                    .map_or("", |(key, _)| key)
-                    .to_owned();
-                lines[k] = format!("{key}= {}", value.text());
-            }
-            Self::DeleteLine(i) if !lines.is_empty() => {
-                lines.remove(i.index(lines.len()));
-            }
-            Self::DuplicateLine(i) if !lines.is_empty() => {
-                let at = i.index(lines.len());
-                lines.insert(at, lines[at].clone());
-            }
-            Self::CopyLine { from, to } if !lines.is_empty() => {
-                let line = lines[from.index(lines.len())].clone();
-                let to = to.index(lines.len());
-                lines[to] = line;
-            }
-            Self::InsertLine {
-                at,
-                template,
-                value,
-            } => {
-                let at = at.index(lines.len() + 1);
-                lines.insert(at, template.replace("{v}", &value.text()));
-            }
-            Self::FlipChar(i, c) => {
-                let chars: Vec<(usize, char)> = text.char_indices().collect();
-                if chars.is_empty() {
-                    return c.to_string();
-                }
-                let (at, old) = chars[i.index(chars.len())];
-                return format!("{}{c}{}", &text[..at], &text[at + old.len_utf8()..]);
-            }
-            Self::ReplaceNumber(i, value) => {
-                let spans = number_spans(text);
-                if spans.is_empty() {
-                    return text.to_owned();
-                }
-                let (start, end) = spans[i.index(spans.len())];
-                return format!("{}{}{}", &text[..start], value.text(), &text[end..]);
-            }
-            Self::Truncate(i) => {
-                let cuts: Vec<usize> = text.char_indices().map(|(k, _)| k).collect();
-                return match cuts.len() {
-                    0 => String::new(),
-                    n => text[..cuts[i.index(n)]].to_owned(),
-                };
-            }
-            _ => return text.to_owned(),
-        }
-        lines.join("\n")
-    }
-}
-
-/// Byte spans of number-like tokens (a digit, or a sign before one, not inside a word).
-fn number_spans(text: &str) -> Vec<(usize, usize)> {
-    let b = text.as_bytes();
-    let mut spans = Vec::new();
-    let mut k = 0;
-    while k < b.len() {
-        let word_before = k > 0 && (b[k - 1].is_ascii_alphanumeric() || b[k - 1] == b'_');
-        let signed = (b[k] == b'-' || b[k] == b'+') && b.get(k + 1).is_some_and(u8::is_ascii_digit);
-        if !word_before && (b[k].is_ascii_digit() || signed) {
-            let start = k;
-            k += 1;
-            while k < b.len() && (b[k].is_ascii_digit() || b"._eE+-".contains(&b[k])) {
-                k += 1;
-            }
-            spans.push((start, k));
-        } else {
-            k += 1;
-        }
-    }
-    spans
-}
-
-fn mutations() -> impl Strategy<Value = Vec<Mutation>> {
-    let one = prop_oneof![
-        1 => any::<Index>().prop_map(Mutation::DeleteLine),
-        1 => any::<Index>().prop_map(Mutation::DuplicateLine),
-        1 => (any::<Index>(), any::<Index>()).prop_map(|(from, to)| Mutation::CopyLine { from, to }),
-        3 => (any::<Index>(), select(SWEEP_LINES), select(EXTREMES))
-            .prop_map(|(at, template, value)| Mutation::InsertLine { at, template, value }),
-        2 => (any::<Index>(), prop_oneof![select(FLIPS), any::<char>()])
-            .prop_map(|(i, c)| Mutation::FlipChar(i, c)),
-        4 => (any::<Index>(), select(EXTREMES)).prop_map(|(i, v)| Mutation::ReplaceNumber(i, v)),
-        3 => (any::<Index>(), select(EXTREMES)).prop_map(|(i, v)| Mutation::ReplaceValue(i, v)),
-        1 => any::<Index>().prop_map(Mutation::Truncate),
-    ];
-    prop::collection::vec(one, 1..=4)
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -429,14 +181,14 @@ proptest! {
     #![proptest_config(config(MUTATED_CASES))]
 
     #[test]
-    fn sweep_parser_answers_mutated_files(doc in any::<bool>(), changes in mutations()) {
+    fn sweep_parser_answers_mutated_files(doc in any::<bool>(), changes in mutations(SWEEP_LINES)) {
         let seed = if doc {
             DOC_EXAMPLE.to_owned()
         } else {
             std::fs::read_to_string(repo("scenarios/sweeps/paper_speed_articulation.sweep.toml"))
                 .expect("the shipped sweep")
         };
-        check_sweep(changes.iter().fold(seed, |t, m| m.apply(&t)))?;
+        check_sweep(mutated(&seed, &changes))?;
     }
 }
 

@@ -151,25 +151,27 @@ fn the_critical_crossing_and_contour_are_interpolated() {
 
 #[test]
 fn spans_and_ranges_too_wide_for_their_numbers_are_refused_not_overflowed() {
-    let e = sweep(&format!(
-        "{BASE}[monte_carlo]\nsamples = 2\nseed = 1\n\
-         vary.\"terrain.friction\" = {{ type = \"uniform\", low = -1e308, high = 1e308 }}\n"
-    ))
-    .expect_err("the span is not finite")
-    .to_string();
-    assert!(e.contains("uniform's span high - low"), "{e}");
-    let e = sweep(&format!(
-        "{BASE}[[axis]]\nkey = \"seed\"\n\
-         range = {{ from = -9223372036854775808, to = 9223372036854775807, step = 1 }}\n"
-    ))
-    .expect_err("too many values")
-    .to_string();
-    assert!(e.contains("axis[0].range: more than 100000 values"), "{e}");
-    let e = sweep(&format!(
-        "{BASE}[[axis]]\nkey = \"seed\"\n\
-         range = {{ from = -9223372036854775808, to = 9223372036854775807, step = 2 }}\n"
-    ))
-    .expect_err("not a whole number of steps")
-    .to_string();
-    assert!(e.contains("is not a whole number of steps"), "{e}");
+    const I64_RANGE: &str = "from = -9223372036854775808, to = 9223372036854775807";
+    for (body, why, needle) in [
+        (
+            "[monte_carlo]\nsamples = 2\nseed = 1\n\
+             vary.\"terrain.friction\" = { type = \"uniform\", low = -1e308, high = 1e308 }\n"
+                .to_owned(),
+            "the span is not finite",
+            "uniform's span high - low",
+        ),
+        (
+            format!("[[axis]]\nkey = \"seed\"\nrange = {{ {I64_RANGE}, step = 1 }}\n"),
+            "too many values",
+            "axis[0].range: more than 100000 values",
+        ),
+        (
+            format!("[[axis]]\nkey = \"seed\"\nrange = {{ {I64_RANGE}, step = 2 }}\n"),
+            "not a whole number of steps",
+            "is not a whole number of steps",
+        ),
+    ] {
+        let e = sweep(&format!("{BASE}{body}")).expect_err(why).to_string();
+        assert!(e.contains(needle), "{e}");
+    }
 }
