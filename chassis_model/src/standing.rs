@@ -42,8 +42,29 @@ pub struct Standing {
     pub polygon_min: Option<(usize, usize, EdgeStability)>,
 }
 
-/// Analyse the machine at `pose`, its tilt axis on the `downhill` side.
+/// Analyse the machine at `pose`, its tilt axis on the `downhill` side, on level ground.
 pub fn analyse(chassis: &Chassis, pose: &Pose, downhill: Side) -> Standing {
+    analyse_under(chassis, pose, downhill, &(-GRAVITY_M_S2 * Vector3::z()))
+}
+
+/// [`analyse`] on a side slope: the ground is still the plane under the lowest tyre, the weight
+/// tilted as the slope tilts it ([`crate::steering::SideSlope::gravity`]), the tilt axis on the
+/// downhill side.
+pub fn analyse_on_slope(
+    chassis: &Chassis,
+    pose: &Pose,
+    slope: &crate::steering::SideSlope,
+) -> Standing {
+    analyse_under(chassis, pose, slope.uphill.opposite(), &slope.gravity())
+}
+
+/// [`analyse`] under the acceleration of gravity `gravity` in the rear frame's coordinates.
+fn analyse_under(
+    chassis: &Chassis,
+    pose: &Pose,
+    downhill: Side,
+    gravity: &Vector3<f64>,
+) -> Standing {
     let configuration = Kinematics::new(chassis).configuration(pose);
     let up = Vector3::z();
     let contacts = configuration.contacts(chassis.wheel_radius(), &up);
@@ -56,7 +77,7 @@ pub fn analyse(chassis: &Chassis, pose: &Pose, downhill: Side) -> Standing {
         .into_iter()
         .map(|j| touching[j])
         .collect();
-    let weight = Vector3::new(0.0, 0.0, -GRAVITY_M_S2 * configuration.whole.mass_kg);
+    let weight = gravity * configuration.whole.mass_kg;
     let cm = configuration.whole.cm();
     let centroid = Point3::from(
         hull.iter()
@@ -79,5 +100,29 @@ pub fn analyse(chassis: &Chassis, pose: &Pose, downhill: Side) -> Standing {
         paper_axis,
         energy_margin_m,
         polygon_min,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::steering::{SideSlope, TurnDirection, static_analysis};
+
+    #[test]
+    fn on_the_slope_the_index_is_the_static_analysis_one() {
+        let chassis = Chassis::default_asset().expect("the shipped chassis");
+        let slope = SideSlope {
+            slope_rad: 30f64.to_radians(),
+            uphill: Side::Left,
+            gravity_m_s2: GRAVITY_M_S2,
+        };
+        let on_slope = analyse_on_slope(&chassis, &Pose::nominal(&chassis), &slope);
+        let level = analyse(&chassis, &Pose::nominal(&chassis), Side::Right);
+        let row = &static_analysis(&chassis, &slope, TurnDirection::Uphill, &[0.0])[0];
+        assert!((on_slope.paper_axis.index - row.index_paper_axis).abs() < 1e-9);
+        // The slope takes its angle off the tip angle: tan(γ_level − 30°).
+        let expected = (level.paper_axis.angle_rad - slope.slope_rad).tan();
+        assert!((on_slope.paper_axis.index - expected).abs() < 1e-9);
+        assert_eq!(on_slope.touching, level.touching);
     }
 }

@@ -119,3 +119,45 @@ fn a_machine_that_falls_off_the_ground_stops_the_run_as_failed() {
     let t_end = series.rows.last().map_or(0.0, |r| r[0]);
     assert!(t_end < 6.0, "stopped at {t_end} s");
 }
+
+/// The default run (the paper's 30° turn at 9 m/s) rolls over: it ends the grace period after
+/// the rollover, and its extremes are those up to the rollover, not the tumbling's.
+#[test]
+fn a_rollover_ends_the_run_after_the_grace_period_with_the_extremes_taken_before_it() {
+    let s = Scenario::load_default(&[]).expect("the default scenario");
+    let summary = run(&s, "chassis_runs_rollover_grace");
+    let t_roll = summary.rollover_time_s.expect("the default run rolls over");
+    let series = timeseries(&std::env::temp_dir().join("chassis_runs_rollover_grace"));
+    let time = column(&series, "time_s");
+    let last = series.rows.last().expect("rows")[time];
+    let period = s.output.log_period_s;
+    assert!(
+        (last - (t_roll + s.rollover.grace_s)).abs() <= period + 1e-9,
+        "last row at {last} s, rollover at {t_roll} s, grace {} s",
+        s.rollover.grace_s
+    );
+    assert!(last < s.manoeuvre.duration_s(&s.terrain) - 1.0);
+    let forces: Vec<usize> = chassis_model::CylinderId::ALL
+        .iter()
+        .map(|c| column(&series, &format!("cyl_{}_force_n", c.name())))
+        .collect();
+    let peak = |keep: &dyn Fn(f64) -> bool| {
+        series
+            .rows
+            .iter()
+            .filter(|r| keep(r[time]))
+            .flat_map(|r| forces.iter().map(move |&i| r[i].abs()))
+            .fold(0.0, f64::max)
+    };
+    let before = peak(&|t| t <= t_roll + 1e-9);
+    assert_eq!(summary.max_cylinder_force_n, Some(before));
+    // The summary's times are written to the log period's decimals (0.01 s: two).
+    let decimals = |t: f64| t.to_string().split('.').nth(1).map_or(0, str::len);
+    assert!(decimals(t_roll) <= 2, "{t_roll}");
+    for e in &summary.liftoff_events {
+        assert!(
+            decimals(e.time_s) <= 2 && decimals(e.confirmed_s) <= 2,
+            "{e:?}"
+        );
+    }
+}

@@ -73,6 +73,9 @@ pub struct Summary {
     pub min_index_rear_time_s: Option<f64>,
     pub min_index_polygon: Option<f64>,
     pub min_index_polygon_time_s: Option<f64>,
+    /// The polygon edge of that least index, as its tyre numbers (`6-4`: from tyre 6 to 4).
+    #[serde(default)]
+    pub min_index_polygon_edge: Option<String>,
     /// Largest |LTR| (whole machine or either group) before any rollover.
     pub max_abs_ltr: Option<f64>,
     pub first_liftoff_s: Option<f64>,
@@ -84,6 +87,9 @@ pub struct Summary {
     pub rollover_cause: Option<String>,
     /// Largest |force| of any cylinder before any rollover.
     pub max_cylinder_force_n: Option<f64>,
+    /// Which cylinder, as [`CylinderId::name`].
+    #[serde(default)]
+    pub max_cylinder_force_cylinder: Option<String>,
     /// Largest |articulation| (the waist's steering angle) before any rollover, degrees.
     pub max_abs_articulation_deg: Option<f64>,
     pub saturation_counts: SaturationCounts,
@@ -91,8 +97,14 @@ pub struct Summary {
     pub steps: u64,
     /// Fraction of logged steps on which at least one wheel was below the lift-off threshold.
     pub wheel_unloaded_fraction: Option<f64>,
+    /// Per tyre (1..6 in order), the fraction of logged steps on which it was below the
+    /// lift-off threshold: which wheel the figure above is about.
+    #[serde(default)]
+    pub tyre_unloaded_fraction: Vec<f64>,
     #[serde(skip)]
     unloaded_steps: u64,
+    #[serde(skip)]
+    tyre_unloaded_steps: [u64; 6],
     // Filled by the caller.
     pub steps_per_s: Option<f64>,
     pub realtime_factor: Option<f64>,
@@ -166,10 +178,26 @@ fn track_min(value: f64, time_s: f64, min: &mut Option<f64>, at: &mut Option<f64
     }
 }
 
-fn track_max(value: f64, max: &mut Option<f64>) {
-    if value.is_finite() && max.is_none_or(|m| value > m) {
+/// Keep the largest finite value; true when `value` is the new one.
+fn track_max(value: f64, max: &mut Option<f64>) -> bool {
+    let larger = value.is_finite() && max.is_none_or(|m| value > m);
+    if larger {
         *max = Some(value);
     }
+    larger
+}
+
+/// `t` rounded to the decimals of `period_s` (0.01 s: two), so a time logged at step 846 of a
+/// 0.01 s log reads 8.46, not the 8.459999999999999 the sum of steps gives.
+fn round_to_period(t: f64, period_s: f64) -> f64 {
+    let decimals = (0..=9)
+        .find(|&d| {
+            let scaled = period_s * 10f64.powi(d);
+            (scaled - scaled.round()).abs() < 1e-9 * scaled.max(1.0)
+        })
+        .unwrap_or(9);
+    let scale = 10f64.powi(decimals);
+    (t * scale).round() / scale
 }
 
 impl Summary {
@@ -183,6 +211,7 @@ impl Summary {
             min_index_rear_time_s: None,
             min_index_polygon: None,
             min_index_polygon_time_s: None,
+            min_index_polygon_edge: None,
             max_abs_ltr: None,
             first_liftoff_s: None,
             first_liftoff_tyre: None,
@@ -191,11 +220,14 @@ impl Summary {
             rollover_time_s: None,
             rollover_cause: None,
             max_cylinder_force_n: None,
+            max_cylinder_force_cylinder: None,
             max_abs_articulation_deg: None,
             saturation_counts: SaturationCounts::default(),
             steps: 0,
             wheel_unloaded_fraction: None,
+            tyre_unloaded_fraction: Vec::new(),
             unloaded_steps: 0,
+            tyre_unloaded_steps: [0; 6],
             steps_per_s: None,
             realtime_factor: None,
             status: Status::Failed,
@@ -249,6 +281,11 @@ impl Summary {
                     track_min(e.index, t, min, at);
                 }
             }
+            if let Some(p) = &m.polygon
+                && self.min_index_polygon_time_s == Some(t)
+            {
+                self.min_index_polygon_edge = Some(format!("{}-{}", p.from.number, p.to.number));
+            }
             track_max(
                 m.articulation_rad.to_degrees().abs(),
                 &mut self.max_abs_articulation_deg,
@@ -256,8 +293,10 @@ impl Summary {
             for ltr in [m.ltr, m.ltr_front, m.ltr_rear].into_iter().flatten() {
                 track_max(ltr.abs(), &mut self.max_abs_ltr);
             }
-            for c in &m.cylinders {
-                track_max(c.force_n.abs(), &mut self.max_cylinder_force_n);
+            for (id, c) in CylinderId::ALL.into_iter().zip(&m.cylinders) {
+                if track_max(c.force_n.abs(), &mut self.max_cylinder_force_n) {
+                    self.max_cylinder_force_cylinder = Some(id.name().to_string());
+                }
             }
         }
         for e in liftoffs {
@@ -282,6 +321,34 @@ impl Summary {
         self.steps += 1;
         self.unloaded_steps += u64::from(m.unloaded.iter().any(|&u| u));
         self.wheel_unloaded_fraction = Some(self.unloaded_steps as f64 / self.steps as f64);
+        for (n, &u) in self.tyre_unloaded_steps.iter_mut().zip(&m.unloaded) {
+            *n += u64::from(u);
+        }
+        let steps = self.steps as f64;
+        self.tyre_unloaded_fraction = self
+            .tyre_unloaded_steps
+            .iter()
+            .map(|&n| n as f64 / steps)
+            .collect();
+    }
+
+    /// Every time in the summary rounded to the decimals of the log period `period_s`.
+    pub fn round_times(&mut self, period_s: f64) {
+        let round = |t: &mut Option<f64>| *t = t.map(|t| round_to_period(t, period_s));
+        for t in [
+            &mut self.min_index_time_s,
+            &mut self.min_index_front_time_s,
+            &mut self.min_index_rear_time_s,
+            &mut self.min_index_polygon_time_s,
+            &mut self.first_liftoff_s,
+            &mut self.rollover_time_s,
+        ] {
+            round(t);
+        }
+        for e in &mut self.liftoff_events {
+            e.time_s = round_to_period(e.time_s, period_s);
+            e.confirmed_s = round_to_period(e.confirmed_s, period_s);
+        }
     }
 
     /// The run finished: status `completed`, no failure.

@@ -276,6 +276,7 @@ fn finish(
     summary.steps_per_s = Some(done as f64 / wall.max(1e-9));
     summary.realtime_factor = Some(done as f64 * model.clock.dt / wall.max(1e-9));
     manoeuvre.finish(summary);
+    summary.round_times(model.scenario.output.log_period_s);
     match failure {
         Some(f) => summary.fail(f),
         None => summary.complete(),

@@ -48,7 +48,67 @@ pub struct RangeBound {
     pub tol: Option<f64>,
 }
 
+/// Where an `[expect]` table's bounds come from, said on every `check` line.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BoundKind {
+    /// A regression guard: this model's own behaviour when the bound was written, with a margin.
+    #[default]
+    Guard,
+    /// A closed form or an independent result the physics must reproduce.
+    Validation,
+    /// A value the paper reports.
+    Paper,
+}
+
+impl BoundKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Guard => "guard",
+            Self::Validation => "validation",
+            Self::Paper => "paper",
+        }
+    }
+}
+
 impl Bound {
+    /// How far `actual` is inside the bound, in the figure's unit: the least distance to any
+    /// edge given (negative outside). `None` for `none`/`some` bounds and an absent figure.
+    pub fn margin(&self, actual: Option<f64>) -> Option<f64> {
+        let (Self::Range(r), Some(x)) = (self, actual) else {
+            return None;
+        };
+        let tol = match (r.value, r.tol) {
+            (Some(v), Some(t)) => Some(t - (x - v).abs()),
+            _ => None,
+        };
+        [
+            r.gt.map(|b| x - b),
+            r.ge.map(|b| x - b),
+            r.lt.map(|b| b - x),
+            r.le.map(|b| b - x),
+            tol,
+        ]
+        .into_iter()
+        .flatten()
+        .reduce(f64::min)
+    }
+
+    /// The scale a margin is judged against: the tolerance of `value ± tol`, else the largest
+    /// edge's magnitude (1 when every edge is 0).
+    pub fn scale(&self) -> f64 {
+        let Self::Range(r) = self else { return 1.0 };
+        if let Some(t) = r.tol.filter(|t| *t > 0.0) {
+            return t;
+        }
+        let edge = [r.gt, r.ge, r.lt, r.le]
+            .into_iter()
+            .flatten()
+            .map(f64::abs)
+            .fold(0.0, f64::max);
+        if edge > 0.0 { edge } else { 1.0 }
+    }
+
     /// Whether `actual` satisfies the bound.
     pub fn holds(&self, actual: Option<f64>) -> bool {
         match (self, actual) {
@@ -235,6 +295,9 @@ macro_rules! expect_table {
         #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
         #[serde(deny_unknown_fields)]
         pub struct Expect {
+            /// Where the bounds come from: `guard` (the default), `validation` or `paper`.
+            #[serde(default)]
+            pub kind: BoundKind,
             /// Whether the machine rolled over.
             #[serde(default, skip_serializing_if = "Option::is_none")]
             pub rollover: Option<bool>,

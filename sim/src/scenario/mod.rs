@@ -37,7 +37,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 pub use error::{Problem, ScenarioError};
-pub use expect::{Bound, Expect, Golden, RangeBound, Tolerance};
+pub use expect::{Bound, BoundKind, Expect, Golden, RangeBound, Tolerance};
 pub use manoeuvre::{DriveTurn, Manoeuvre, Park, SteadyCircle, TiltTable, Turn};
 pub use sections::{
     ControllerConfig, HeightfieldSource, HeightfieldTerrain, Output, PlaneTerrain, Rollover,

@@ -111,10 +111,18 @@ pub fn load_all(files: &[PathBuf]) -> Result<Vec<(PathBuf, Scenario)>, BatchErro
 /// folder by folder (`scenarios/paper/a.toml` runs in `runs/scenarios/paper/a.toml/`), so two
 /// files never share a run folder. A path's root and `..` steps are written as `%root` and `%up`,
 /// and any character but a letter, digit, `.`, `-` or `_` as `%` and its UTF-8 bytes in hex, so
-/// the mapping is one to one and never leaves `runs/`.
+/// the mapping is one to one and never leaves `runs/`. A shipped scenario runs under
+/// `runs/%shipped/` and its path in the repository.
 pub fn run_dir(root: &Path, file: &Path) -> PathBuf {
     use std::path::Component;
     let mut dir = root.join("runs");
+    let file = match crate::shipped::relative(file) {
+        Some(rel) => {
+            dir.push("%shipped");
+            rel
+        }
+        None => file,
+    };
     for part in file.components() {
         match part {
             Component::Prefix(_) | Component::RootDir => dir.push("%root"),
@@ -124,6 +132,12 @@ pub fn run_dir(root: &Path, file: &Path) -> PathBuf {
         }
     }
     dir
+}
+
+/// A file as the user knows it: a shipped scenario by its path in the repository
+/// (`scenarios/paper/a.toml`, not the folder it was written out to), any other as given.
+pub fn shown(file: &Path) -> &Path {
+    crate::shipped::relative(file).unwrap_or(file)
 }
 
 /// A file name with every character but `[A-Za-z0-9._-]` written as `%XX` per UTF-8 byte, and a

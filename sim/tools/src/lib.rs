@@ -8,7 +8,10 @@
 //! - [`sweep`]: a scenario over a grid of overrides and Monte-Carlo draws, resumable from its
 //!   case records, in shards and merged; the results table, the summary and the stability map;
 //! - [`paper`]: the paper's cases run and compared with the paper, in markdown with plots;
+//! - [`progress`]: a bar on a terminal, a line per finished item in a log;
+//! - [`shipped`]: the scenarios and assets embedded in the binary, addressable by name;
 //! - [`plot`]: PNG plotting with a TrueType font read at run time;
+//! - [`verdict`]: a run's summary in words, what `chassis-sim run` prints;
 //! - [`visual`]: the Rerun recorder, an observer of the step loop that logs the 3D scene, the
 //!   plots and the events to an `.rrd` file or a live viewer, and the recording read back.
 //!
@@ -24,5 +27,8 @@ pub mod batch;
 pub mod check;
 pub mod paper;
 pub mod plot;
+pub mod progress;
+pub mod shipped;
 pub mod sweep;
+pub mod verdict;
 pub mod visual;

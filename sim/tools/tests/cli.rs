@@ -25,7 +25,7 @@ fn repo(path: &str) -> String {
 
 #[test]
 fn kinematics_with_no_arguments_reports_the_nominal_pose() {
-    let o = chassis_sim(&["kinematics"]);
+    let o = chassis_sim(&["kinematics", "--json"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("JSON");
     assert_eq!(v["tyres"].as_array().map(Vec::len), Some(6));
@@ -56,6 +56,7 @@ fn kinematics_with_no_arguments_reports_the_nominal_pose() {
 fn kinematics_applies_pose_settings() {
     let o = chassis_sim(&[
         "kinematics",
+        "--json",
         "--pose",
         "articulation_deg=30",
         "--pose",
@@ -65,6 +66,40 @@ fn kinematics_applies_pose_settings() {
     let v: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("JSON");
     assert_eq!(v["pose"]["articulation_deg"], 30.0);
     assert_eq!(v["pose"]["swing_deg"]["rear_right"], 50.0);
+}
+
+#[test]
+fn kinematics_prints_tables_on_the_slope_and_warns_of_a_pose_that_cannot_stand() {
+    let o = chassis_sim(&["kinematics", "--slope-deg", "30", "--uphill", "left"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(
+        text.contains("side slope 30.0° rising to the left"),
+        "{text}"
+    );
+    let tyre_rows = text
+        .lines()
+        .filter(|l| {
+            l.trim_start()
+                .starts_with(|c: char| ('1'..='6').contains(&c))
+        })
+        .filter(|l| l.trim_end().ends_with("yes"))
+        .count();
+    assert_eq!(tyre_rows, 6, "{text}");
+    // The weight leaning downhill: tan(40.04° − 30°) about the downhill 2-6 axis.
+    assert!(
+        text.contains("index at rest about the 2-6 axis: 0.177"),
+        "{text}"
+    );
+    assert!(stderr(&o).is_empty(), "{}", stderr(&o));
+    // The rear legs swung down stand the rear frame on its two tyres alone.
+    let o = chassis_sim(&["kinematics", "--pose", "rear_deg=60"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("warning: at this pose only 2 tyres are touching the ground (5, 6)"),
+        "{}",
+        stderr(&o)
+    );
 }
 
 #[test]
@@ -148,6 +183,22 @@ fn fuzzy_eval_gives_the_same_numbers_for_toml_and_fis() {
         stderr(&toml)
     );
     assert_eq!(stdout(&toml), stdout(&fis));
+    let clipped = chassis_sim(&[
+        "fuzzy-eval",
+        &repo("assets/fuzzy/anti_rollover_e_ec.toml"),
+        "--input",
+        "0.7,-4.5",
+    ]);
+    let text = stdout(&clipped);
+    assert!(text.contains(": 2 inputs, 1 output, 49 rules"), "{text}");
+    // The second input lies outside its universe (-3..3) and is clipped, as evalfis does.
+    let lines: Vec<&str> = text.lines().collect();
+    assert!(lines[1].trim_start().starts_with("input") && !lines[1].contains("clipped"));
+    assert!(
+        lines[2].contains("= -4.5") && lines[2].contains("clipped to -3)"),
+        "{text}"
+    );
+    assert!(lines[3].trim_start().starts_with("output"), "{text}");
     let wrong = chassis_sim(&[
         "fuzzy-eval",
         &repo("assets/fuzzy/anti_rollover_e_ec.fis"),

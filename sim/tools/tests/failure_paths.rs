@@ -188,7 +188,23 @@ fn a_run_will_not_overwrite_its_own_input_or_a_folder_that_is_not_a_runs() {
 
 #[test]
 fn a_reader_that_closes_the_pipe_is_not_a_crash() {
-    for args in [vec!["static", "--json"], vec!["kinematics"], vec!["static"]] {
+    let out = scratch("chassis_sim_closed_pipe").join("out");
+    let run = vec![
+        "run",
+        "examples/park",
+        "--set",
+        "manoeuvre.duration_s=0.5",
+        "--out",
+        path(&out),
+    ];
+    for args in [
+        vec!["static", "--json"],
+        vec!["kinematics"],
+        vec!["kinematics", "--json"],
+        vec!["static"],
+        run.clone(),
+        vec!["check", "validation/park_30deg", "--quiet"],
+    ] {
         let mut child = chassis_sim()
             .args(&args)
             .stdout(Stdio::piped())
@@ -263,15 +279,15 @@ fn an_error_names_each_cause_once() {
     assert_eq!(o.status.code(), Some(2));
     let e = stderr(&o);
     assert!(
-        e.contains("chassis_sim_no_such_scenario.toml: cannot read the scenario file"),
+        e.contains("chassis_sim_no_such_scenario.toml: no such file or folder"),
         "{e}"
     );
     // Once, not "X: Y: Y".
-    assert_eq!(e.matches("No such file or directory").count(), 1, "{e}");
+    assert_eq!(e.matches("no such file").count(), 1, "{e}");
     let o = run(&["sweep", path(&missing), "--out", "/proc/x"]);
     assert_eq!(o.status.code(), Some(2));
     assert_eq!(
-        stderr(&o).matches("No such file or directory").count(),
+        stderr(&o).matches("no such file").count(),
         1,
         "{}",
         stderr(&o)

@@ -21,9 +21,10 @@ pub mod golden;
 pub use files::{JSON_FILE, JUNIT_FILE, junit_xml, write_reports};
 
 use crate::batch::{self, BatchError};
+use crate::progress::{Progress, ProgressView};
 use serde::Serialize;
 use sim::metrics::{Status, Summary, figure};
-use sim::scenario::{Bound, Expect, Scenario};
+use sim::scenario::{Bound, BoundKind, Expect, Scenario};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -49,15 +50,18 @@ pub struct Options {
     pub out_dir: PathBuf,
     /// Rewrite golden traces from this run instead of comparing.
     pub update_golden: bool,
+    /// A line (or on a terminal, a bar) as each scenario finishes.
+    pub progress: Progress,
 }
 
 impl Options {
-    /// One job per core, outputs under `out_dir`, golden traces compared.
+    /// One job per core, outputs under `out_dir`, golden traces compared, no progress shown.
     pub fn new(out_dir: impl Into<PathBuf>) -> Self {
         Self {
             jobs: batch::default_jobs(),
             out_dir: out_dir.into(),
             update_golden: false,
+            progress: Progress::Quiet,
         }
     }
 }
@@ -84,6 +88,34 @@ pub struct FigureCheck {
     /// The run's value (`null` when the summary has none).
     pub actual: Option<serde_json::Value>,
     pub passed: bool,
+    /// How far inside the bound the value is, in the figure's unit (negative outside); `null`
+    /// for `rollover`, `none` and `some`.
+    pub margin: Option<f64>,
+    /// The margin over the bound's scale (its tolerance, or its largest edge), which ranks the
+    /// tightest bound of a scenario.
+    #[serde(skip)]
+    pub relative_margin: Option<f64>,
+}
+
+impl FigureCheck {
+    /// `rollover_time_s = 14.75, expected > 14.4 (margin 0.35)`.
+    /// Numbers to four significant figures (whole numbers from 1000 up): `check.json` keeps
+    /// them whole.
+    pub fn describe(&self) -> String {
+        let actual = match &self.actual {
+            None => "none".to_owned(),
+            Some(serde_json::Value::Number(n)) => n.as_f64().map_or_else(|| n.to_string(), short),
+            Some(v) => v.to_string(),
+        };
+        let margin = self
+            .margin
+            .map(|m| format!(" (margin {})", short(m)))
+            .unwrap_or_default();
+        format!(
+            "{} = {actual}, expected {}{margin}",
+            self.figure, self.expected
+        )
+    }
 }
 
 /// The outcome of one scenario.
@@ -92,6 +124,8 @@ pub struct ScenarioOutcome {
     pub file: String,
     pub name: String,
     pub verdict: Verdict,
+    /// Where the bounds come from (the `[expect]` table's `kind`).
+    pub kind: BoundKind,
     pub checks: Vec<FigureCheck>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub golden: Option<golden::GoldenOutcome>,
@@ -108,17 +142,64 @@ pub struct ScenarioOutcome {
 }
 
 impl ScenarioOutcome {
+    /// One line: verdict, file, name, the kind of bounds, the failing figure (or, when every
+    /// bound held, the tightest with its margin), the golden trace, wall time.
+    pub fn line(&self) -> String {
+        format!("{}  {:.2} s", self.verdict_line(), self.wall_s)
+    }
+
+    /// [`ScenarioOutcome::line`] without the wall time.
+    pub fn verdict_line(&self) -> String {
+        let verdict = match self.verdict {
+            Verdict::Pass => "pass ",
+            Verdict::Fail => "FAIL ",
+            Verdict::Error => "ERROR",
+        };
+        let why = match self.verdict {
+            Verdict::Pass => self
+                .tightest()
+                .map(|c| format!("; tightest {}", c.describe()))
+                .unwrap_or_default(),
+            _ => self
+                .first_failure()
+                .map(|w| format!("; {w}"))
+                .unwrap_or_default(),
+        };
+        let golden = match &self.golden {
+            Some(g) if g.passed => "; golden trace matches",
+            _ => "",
+        };
+        let updated = self
+            .golden_updated
+            .as_ref()
+            .map(|g| format!("; golden trace rewritten: {g}"))
+            .unwrap_or_default();
+        format!(
+            "{verdict} {}  [{}]  {}{why}{golden}{updated}",
+            self.file,
+            self.name,
+            self.kind.name(),
+        )
+    }
+
+    /// The bound with the least relative margin.
+    pub fn tightest(&self) -> Option<&FigureCheck> {
+        self.checks
+            .iter()
+            .filter(|c| c.relative_margin.is_some())
+            .min_by(|a, b| {
+                let key = |c: &FigureCheck| c.relative_margin.unwrap_or(f64::INFINITY);
+                key(a).total_cmp(&key(b))
+            })
+    }
+
     /// The first failing figure against its bound, for the one-line summary.
     pub fn first_failure(&self) -> Option<String> {
         if let Some(p) = &self.problem {
             return Some(p.clone());
         }
         if let Some(c) = self.checks.iter().find(|c| !c.passed) {
-            let actual = c
-                .actual
-                .as_ref()
-                .map_or_else(|| "none".to_owned(), ToString::to_string);
-            return Some(format!("{} = {actual}, expected {}", c.figure, c.expected));
+            return Some(c.describe());
         }
         let g = self.golden.as_ref().filter(|g| !g.passed)?;
         Some(format!(
@@ -154,32 +235,9 @@ impl CheckOutcome {
         }
     }
 
-    /// One line per scenario: verdict, file, name, the failing figure, wall time.
+    /// One line per scenario, see [`ScenarioOutcome::line`].
     pub fn lines(&self) -> Vec<String> {
-        self.scenarios
-            .iter()
-            .map(|s| {
-                let verdict = match s.verdict {
-                    Verdict::Pass => "pass ",
-                    Verdict::Fail => "FAIL ",
-                    Verdict::Error => "ERROR",
-                };
-                let why = s
-                    .first_failure()
-                    .filter(|_| s.verdict != Verdict::Pass)
-                    .map(|w| format!("  {w}"))
-                    .unwrap_or_default();
-                let updated = s
-                    .golden_updated
-                    .as_ref()
-                    .map(|g| format!("  (golden trace rewritten: {g})"))
-                    .unwrap_or_default();
-                format!(
-                    "{verdict} {}  [{}]{why}{updated}  {:.2} s",
-                    s.file, s.name, s.wall_s
-                )
-            })
-            .collect()
+        self.scenarios.iter().map(ScenarioOutcome::line).collect()
     }
 }
 
@@ -192,7 +250,14 @@ pub fn run_all(
     let (with, without): (Vec<_>, Vec<_>) = scenarios
         .iter()
         .partition(|(_, s)| s.expect.as_ref().is_some_and(|e| !e.is_empty()));
-    let outcomes = batch::map(&with, opts.jobs, |(file, s)| check_one(file, s, opts))?;
+    let view = ProgressView::new(opts.progress, with.len(), "scenarios");
+    let outcomes = batch::map(&with, opts.jobs, |(file, s)| {
+        let outcome = check_one(file, s, opts);
+        view.finished(&outcome.verdict_line(), outcome.wall_s);
+        outcome
+    });
+    view.done();
+    let outcomes = outcomes?;
     let count = |v: Verdict| outcomes.iter().filter(|o| o.verdict == v).count();
     Ok(CheckOutcome {
         passed: count(Verdict::Pass),
@@ -200,7 +265,7 @@ pub fn run_all(
         errors: count(Verdict::Error),
         without_expectations: without
             .iter()
-            .map(|(f, _)| f.display().to_string())
+            .map(|(f, _)| batch::shown(f).display().to_string())
             .collect(),
         scenarios: outcomes,
         wall_s: started.elapsed().as_secs_f64(),
@@ -211,9 +276,10 @@ pub fn run_all(
 pub fn check_one(file: &Path, scenario: &Scenario, opts: &Options) -> ScenarioOutcome {
     let started = Instant::now();
     let mut outcome = ScenarioOutcome {
-        file: file.display().to_string(),
+        file: batch::shown(file).display().to_string(),
         name: scenario.name.clone(),
         verdict: Verdict::Error,
+        kind: scenario.expect.as_ref().map(|e| e.kind).unwrap_or_default(),
         checks: Vec::new(),
         golden: None,
         golden_updated: None,
@@ -274,6 +340,8 @@ pub fn judge(expect: &Expect, summary: &Summary) -> Vec<FigureCheck> {
             expected: r.to_string(),
             actual: Some(serde_json::Value::Bool(summary.rollover)),
             passed: summary.rollover == r,
+            margin: None,
+            relative_margin: None,
         });
     }
     for (name, bound) in expect.bounds() {
@@ -283,9 +351,28 @@ pub fn judge(expect: &Expect, summary: &Summary) -> Vec<FigureCheck> {
             expected: bound.to_string(),
             actual: actual.map(number),
             passed: Bound::holds(bound, actual),
+            margin: bound.margin(actual),
+            relative_margin: bound.margin(actual).map(|m| m / bound.scale()),
         });
     }
     out
+}
+
+/// `x` to four significant figures, trailing zeros dropped; whole from 1000 up.
+fn short(x: f64) -> String {
+    if !x.is_finite() || x == 0.0 {
+        return x.to_string();
+    }
+    if x.abs() >= 1000.0 {
+        return format!("{x:.0}");
+    }
+    let decimals = (3 - x.abs().log10().floor() as i32).clamp(0, 12) as usize;
+    let text = format!("{x:.decimals$}");
+    if text.contains('.') {
+        text.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        text
+    }
 }
 
 fn number(v: f64) -> serde_json::Value {
@@ -308,15 +395,91 @@ fn golden_step(
         &spec.channels,
         spec.every_s,
     )
-    .map_err(|e| format!("{}: {e}", file.display()))?;
+    .map_err(|e| format!("{}: {e}", batch::shown(file).display()))?;
     if update {
-        let text = golden::render(&run, &file.display().to_string());
+        let text = golden::render(&run, &batch::shown(file).display().to_string());
         sim::record::write_atomically(&spec.file, text.as_bytes())
-            .map_err(|e| format!("{}: {e}", file.display()))?;
-        return Ok(GoldenStep::Updated(spec.file.display().to_string()));
+            .map_err(|e| format!("{}: {e}", batch::shown(file).display()))?;
+        return Ok(GoldenStep::Updated(
+            batch::shown(&spec.file).display().to_string(),
+        ));
     }
-    let reference = golden::read(&spec.file).map_err(|e| format!("{}: {e}", file.display()))?;
+    let reference =
+        golden::read(&spec.file).map_err(|e| format!("{}: {e}", batch::shown(file).display()))?;
     golden::compare(spec, &run, &reference)
         .map(GoldenStep::Compared)
-        .map_err(|e| format!("{}: {e}", file.display()))
+        .map_err(|e| format!("{}: {e}", batch::shown(file).display()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use sim::scenario::RangeBound;
+
+    fn range(r: RangeBound) -> Bound {
+        Bound::Range(r)
+    }
+
+    #[test]
+    fn a_margin_is_the_distance_to_the_nearest_edge() {
+        let both = range(RangeBound {
+            gt: Some(8.0),
+            lt: Some(12.9),
+            ..RangeBound::default()
+        });
+        assert_eq!(
+            both.margin(Some(11.88)).map(|m| (m * 100.0).round()),
+            Some(102.0)
+        );
+        assert_eq!(
+            both.margin(Some(13.0)).map(|m| (m * 10.0).round()),
+            Some(-1.0)
+        );
+        assert_eq!(both.margin(None), None);
+        let tol = range(RangeBound {
+            value: Some(40.04),
+            tol: Some(0.5),
+            ..RangeBound::default()
+        });
+        assert_eq!(
+            tol.margin(Some(39.94)).map(|m| (m * 100.0).round()),
+            Some(40.0)
+        );
+        assert_eq!(tol.scale(), 0.5);
+        assert_eq!(Bound::Absent.margin(Some(1.0)), None);
+    }
+
+    #[test]
+    fn the_line_names_the_kind_and_the_tightest_bound() {
+        let mut summary = Summary::new();
+        summary.complete();
+        summary.min_index = Some(0.164_682_028);
+        summary.max_cylinder_force_n = Some(7633.47);
+        let expect: Expect = toml::from_str(
+            "kind = \"validation\"\nmin_index = { gt = 0.08 }\n\
+             max_cylinder_force_n = { lt = 70000 }\n",
+        )
+        .expect("an expect table");
+        let outcome = ScenarioOutcome {
+            file: "scenarios/x.toml".into(),
+            name: "x".into(),
+            verdict: Verdict::Pass,
+            kind: expect.kind,
+            checks: judge(&expect, &summary),
+            golden: None,
+            golden_updated: None,
+            problem: None,
+            result_hash: None,
+            wall_s: 1.234,
+        };
+        // min_index is 106 % of its bound inside it, the force 89 %: the force is tightest.
+        assert_eq!(
+            outcome.line(),
+            "pass  scenarios/x.toml  [x]  validation; tightest max_cylinder_force_n = 7633, \
+             expected < 70000 (margin 62367)  1.23 s"
+        );
+        assert_eq!(short(0.001_878_438), "0.001878");
+        assert_eq!(short(14.75), "14.75");
+        assert_eq!(short(1.0), "1");
+    }
 }

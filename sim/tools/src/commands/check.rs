@@ -4,14 +4,21 @@
 
 use sim_tools::batch;
 use sim_tools::check::{self, Options};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Scenario files or folders (searched recursively for .toml files).
-    #[arg(default_value = "scenarios")]
+    /// Scenario files or folders (searched recursively for .toml files); a path that does not
+    /// exist names a shipped one (`paper`, `validation/tilt_table_straight`). Default
+    /// `scenarios`, the shipped ones when there is no such folder here.
     paths: Vec<PathBuf>,
+    /// Check the shipped scenarios (embedded in the binary), wherever this runs.
+    #[arg(long, conflicts_with = "paths")]
+    shipped: bool,
+    /// No progress lines or bar while the scenarios run.
+    #[arg(long, short = 'q')]
+    quiet: bool,
     /// Scenarios run at once, one physics world per thread (default: one per core).
     #[arg(long, short = 'j')]
     jobs: Option<usize>,
@@ -24,7 +31,30 @@ pub struct Args {
 }
 
 pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
-    let files = batch::discover(&args.paths)?;
+    let paths = if args.shipped {
+        vec![sim_tools::shipped::scenarios()?]
+    } else if args.paths.is_empty() {
+        vec![sim_tools::shipped::resolve(Path::new("scenarios"))?]
+    } else {
+        let resolved: Result<Vec<PathBuf>, _> = args
+            .paths
+            .iter()
+            .map(|p| sim_tools::shipped::resolve(p))
+            .collect();
+        resolved?
+    };
+    let shipped = paths
+        .iter()
+        .any(|p| sim_tools::shipped::relative(p).is_some());
+    anyhow::ensure!(
+        !(shipped && args.update_golden),
+        "--update-golden rewrites the golden traces of scenario files in a checkout; the shipped \
+         scenarios are built into the binary"
+    );
+    if shipped && !args.shipped {
+        eprintln!("checking the shipped scenarios: no such path here");
+    }
+    let files = batch::discover(&paths)?;
     let scenarios = batch::load_all(&files)?;
     let mut opts = Options::new(&args.report);
     if let Some(j) = args.jobs {
@@ -32,6 +62,9 @@ pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
         opts.jobs = j;
     }
     opts.update_golden = args.update_golden;
+    if !args.quiet {
+        opts.progress = sim_tools::progress::Progress::Auto;
+    }
     let outcome = check::run_all(&scenarios, &opts)?;
     for line in outcome.lines() {
         outln!("{line}");

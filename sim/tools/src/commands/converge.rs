@@ -33,10 +33,15 @@ fn figures(s: &Summary) -> Vec<(&'static str, Option<f64>)> {
 }
 
 pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
+    let file = args
+        .scenario
+        .as_deref()
+        .map(sim_tools::shipped::resolve)
+        .transpose()?;
     let prepare = |extra: &[String]| {
         let mut sets = args.set.clone();
         sets.extend_from_slice(extra);
-        sim::run::prepare(args.scenario.as_deref(), &sets)
+        sim::run::prepare(file.as_deref(), &sets)
     };
     let base = prepare(&[])?.scenario;
     // Every halving prepared (and so checked: the step has a floor) before any runs.

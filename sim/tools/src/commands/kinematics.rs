@@ -1,8 +1,10 @@
 //! `chassis-sim kinematics`: the product-of-exponentials model at one pose and the machine
-//! standing there (`chassis_model::standing`), printed as JSON.
+//! standing there (`chassis_model::standing`), on level ground or a side slope, as a table or
+//! as JSON.
 
 use anyhow::{Context, bail};
 use chassis_model::standing::{self, Standing};
+use chassis_model::steering::SideSlope;
 use chassis_model::{Chassis, CylinderId, LegKind, Pose, Side, Tyre};
 use nalgebra::Point3;
 use serde_json::json;
@@ -18,9 +20,18 @@ pub struct Args {
     /// keep the chassis's nominal pose.
     #[arg(long = "pose", value_name = "KEY=DEGREES")]
     pose: Vec<String>,
-    /// The downhill side, whose tyres form the paper's tilt axis.
-    #[arg(long, value_enum, default_value = "right")]
-    downhill: SideArg,
+    /// Side-slope angle under the machine: the weight leans downhill by it (0: level ground).
+    #[arg(long, default_value_t = 0.0)]
+    slope_deg: f64,
+    /// The side the slope rises to; the downhill side's tyres form the paper's tilt axis.
+    #[arg(long, value_enum, default_value = "left", conflicts_with = "downhill")]
+    uphill: SideArg,
+    /// The downhill side instead of --uphill (the opposite one).
+    #[arg(long, value_enum)]
+    downhill: Option<SideArg>,
+    /// Print JSON instead of tables.
+    #[arg(long)]
+    json: bool,
 }
 
 #[derive(Debug, Clone, Copy, clap::ValueEnum)]
@@ -118,15 +129,172 @@ fn pt(p: &Point3<f64>) -> [f64; 3] {
 
 pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
     let chassis = super::load_chassis(args.chassis.as_deref())?;
+    if !(0.0..=45.0).contains(&args.slope_deg) {
+        bail!("--slope-deg: {} must lie within 0..45°", args.slope_deg);
+    }
     let pose = pose_from_args(&chassis, &args.pose)?;
-    let json = pose_json(&chassis, &pose, args.downhill.into());
-    outln!("{}", serde_json::to_string_pretty(&json)?);
+    let uphill = match args.downhill {
+        Some(d) => Side::from(d).opposite(),
+        None => args.uphill.into(),
+    };
+    let slope = SideSlope {
+        slope_rad: args.slope_deg.to_radians(),
+        uphill,
+        gravity_m_s2: chassis_model::GRAVITY_M_S2,
+    };
+    let standing = standing::analyse_on_slope(&chassis, &pose, &slope);
+    if standing.touching.len() < 3 {
+        let tyres: Vec<String> = standing
+            .touching
+            .iter()
+            .map(|&i| Tyre::ALL[i].number.to_string())
+            .collect();
+        eprintln!(
+            "warning: at this pose only {} touching the ground ({}): the machine cannot \
+             stand like this, and the polygon and index below describe no stance",
+            match standing.touching.len() {
+                1 => "1 tyre is".to_string(),
+                n => format!("{n} tyres are"),
+            },
+            tyres.join(", ")
+        );
+    }
+    if args.json {
+        let json = pose_json(&chassis, &pose, &slope, standing);
+        outln!("{}", serde_json::to_string_pretty(&json)?);
+    } else {
+        out!("{}", pose_table(&chassis, &pose, &slope, &standing));
+    }
     Ok(ExitCode::SUCCESS)
 }
 
+/// The analysis as tables, in the units of the JSON (m, kg, degrees).
+pub fn pose_table(chassis: &Chassis, pose: &Pose, slope: &SideSlope, s: &Standing) -> String {
+    use std::fmt::Write as _;
+    let mut t = String::new();
+    let deg = f64::to_degrees;
+    let _ = writeln!(t, "chassis: {}", chassis.source());
+    let _ = writeln!(
+        t,
+        "pose: articulation {:.1}°, waist pitch {:.1}°, waist roll {:.1}°; {}",
+        deg(pose.articulation_rad),
+        deg(pose.waist_pitch_rad),
+        deg(pose.waist_roll_rad),
+        if slope.slope_rad == 0.0 {
+            "level ground".to_string()
+        } else {
+            format!(
+                "side slope {:.1}° rising to the {}",
+                deg(slope.slope_rad),
+                slope.uphill.name()
+            )
+        }
+    );
+    let _ = writeln!(
+        t,
+        "rear frame coordinates: origin at the waist centre, x forward, y left, z up; ground z = \
+         {:.3} m\n",
+        s.ground_z_m
+    );
+    let _ = writeln!(
+        t,
+        "{:>4}  {:<16}  {:<23}     {:<23}  {:>14}  ground",
+        "tyre", "name", "wheel centre x, y, z (m)", "contact x, y, z (m)", "clearance (mm)"
+    );
+    let xyz = |p: &Point3<f64>| format!("{:>7.3} {:>7.3} {:>7.3}", p.x, p.y, p.z);
+    for tyre in Tyre::ALL {
+        let i = tyre.index();
+        let _ = writeln!(
+            t,
+            "{:>4}  {:<16}  {}     {}  {:>14.1}  {}",
+            tyre.number,
+            tyre.name(),
+            xyz(&s.configuration.wheel_centres[i]),
+            xyz(&s.contacts[i]),
+            1e3 * (s.contacts[i].z - s.ground_z_m),
+            if s.touching.contains(&i) { "yes" } else { "no" }
+        );
+    }
+    let _ = writeln!(
+        t,
+        "\n{:<12}  {:>9}  {:>10}  {:^18}  {:>13}",
+        "cylinder", "swing (°)", "length (m)", "stroke limits (m)", "lever arm (m)"
+    );
+    for c in CylinderId::ALL {
+        let m = chassis.mechanism(c.kind);
+        let (lo, hi) = m.stroke_limits();
+        let _ = writeln!(
+            t,
+            "{:<12}  {:>9.1}  {:>10.3}  {:>7.3} .. {:<7.3}  {:>13.3}",
+            c.name(),
+            deg(pose.swing(c)),
+            s.configuration.cylinder_length_m[c.index()],
+            lo,
+            hi,
+            m.lever_arm(pose.swing(c))
+        );
+    }
+    let _ = writeln!(
+        t,
+        "\n{:<6}  {:>9}  {:<23}  {:>23}",
+        "CM", "mass (kg)", "x, y, z (m)", "height above ground (m)"
+    );
+    let c = &s.configuration;
+    for (name, m) in [("whole", &c.whole), ("front", &c.front), ("rear", &c.rear)] {
+        let _ = writeln!(
+            t,
+            "{name:<6}  {:>9.1}  {}  {:>23.3}",
+            m.mass_kg,
+            xyz(&m.cm()),
+            m.cm_m[2] - s.ground_z_m
+        );
+    }
+    let numbers = |v: &[usize]| {
+        v.iter()
+            .map(|&i| Tyre::ALL[i].number.to_string())
+            .collect::<Vec<_>>()
+            .join("-")
+    };
+    let [a, b] = s.tilt_axis;
+    let p = &s.paper_axis;
+    let _ = writeln!(
+        t,
+        "\nsupport polygon: tyres {}",
+        numbers(&s.support_polygon)
+    );
+    let _ = writeln!(
+        t,
+        "index at rest about the {}-{} axis: {:.3} (d = {:.3} m, h = {:.3} m, tip angle γ = {:.1}°), \
+         energy margin {:.3} m",
+        a.number,
+        b.number,
+        p.index,
+        p.d_m,
+        p.h_m,
+        deg(p.angle_rad),
+        s.energy_margin_m
+    );
+    if let Some((i, j, e)) = &s.polygon_min {
+        let _ = writeln!(
+            t,
+            "least stable polygon edge: {}-{}, index {:.3} (d = {:.3} m, h = {:.3} m)",
+            Tyre::ALL[*i].number,
+            Tyre::ALL[*j].number,
+            e.index,
+            e.d_m,
+            e.h_m
+        );
+    }
+    t
+}
+
 /// The analysis as JSON: everything in the rear frame's coordinates, ground normal along its z.
-pub fn pose_json(chassis: &Chassis, pose: &Pose, downhill: Side) -> serde_json::Value {
-    let standing = standing::analyse(chassis, pose, downhill);
+pub fn pose_json(
+    chassis: &Chassis,
+    pose: &Pose,
+    slope: &SideSlope,
+    standing: Standing,
+) -> serde_json::Value {
     let Standing {
         configuration: config,
         contacts,
@@ -144,6 +312,8 @@ pub fn pose_json(chassis: &Chassis, pose: &Pose, downhill: Side) -> serde_json::
         "chassis": chassis.source(),
         "coordinates": "rear frame: origin at the waist centre W, x forward, y left, z up; the ground is the plane z = ground_z_m under the lowest tyre, normal +z",
         "ground_z_m": round(ground_z),
+        "slope_deg": round(slope.slope_rad.to_degrees()),
+        "uphill": slope.uphill.name(),
         "pose": {
             "articulation_deg": round(pose.articulation_rad.to_degrees()),
             "waist_pitch_deg": round(pose.waist_pitch_rad.to_degrees()),

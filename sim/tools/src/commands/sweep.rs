@@ -44,7 +44,7 @@ pub struct Args {
 }
 
 pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
-    let sweep = Sweep::load(&args.file)?;
+    let sweep = Sweep::load(&sim_tools::shipped::resolve(&args.file)?)?;
     let mut opts = Options::new(&args.out);
     if let Some(j) = args.jobs {
         anyhow::ensure!(j >= 1, "--jobs must be at least 1");

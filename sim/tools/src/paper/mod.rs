@@ -7,6 +7,7 @@ mod tables;
 use crate::batch::{self, BatchError};
 use crate::check;
 use crate::plot::{self, Line, Panel, PlotError};
+use crate::progress::{Progress, ProgressView};
 use chassis_model::CylinderId;
 use plotters::prelude::SeriesLabelPosition;
 use sim::metrics::Summary;
@@ -94,13 +95,15 @@ fn channels() -> Vec<String> {
     c
 }
 
-/// Run the paper's cases from `paper_dir` (`jobs` at a time, outputs under `runs_dir`) and write
-/// `README.md` and the PNG figures into `out`. Returns the path of the `README.md`.
+/// Run the paper's cases from `paper_dir` (`jobs` at a time, outputs under `runs_dir`, each
+/// shown as it finishes) and write `README.md` and the PNG figures into `out`. Returns the path
+/// of the `README.md`.
 pub fn write_comparison(
     paper_dir: &Path,
     out: &Path,
     runs_dir: &Path,
     jobs: usize,
+    progress: Progress,
 ) -> Result<PathBuf, PaperError> {
     let files: Vec<PathBuf> = CASES
         .iter()
@@ -108,9 +111,14 @@ pub fn write_comparison(
         .collect();
     let scenarios: Vec<(PathBuf, Scenario)> = batch::load_all(&files)?;
     // A case that cannot run or diverges shows as a missing or failed summary below.
-    batch::map(&scenarios, jobs, |(file, s)| {
-        batch::run_one(file, s, &batch::run_dir(runs_dir, file))
-    })?;
+    let view = ProgressView::new(progress, scenarios.len(), "cases");
+    let ran = batch::map(&scenarios, jobs, |(file, s)| {
+        let started = std::time::Instant::now();
+        let run = batch::run_one(file, s, &batch::run_dir(runs_dir, file));
+        view.finished(&outcome(file, &run), started.elapsed().as_secs_f64());
+    });
+    view.done();
+    ran?;
     let mut runs = Vec::new();
     for (case, (file, _)) in CASES.iter().zip(&scenarios) {
         let dir = batch::run_dir(runs_dir, file);
@@ -118,7 +126,7 @@ pub fn write_comparison(
         let summary: Summary = std::fs::read_to_string(dir.join(sim::record::SUMMARY_FILE))
             .ok()
             .and_then(|t| serde_json::from_str(&t).ok())
-            .ok_or_else(|| PaperError::NoSummary(file.display().to_string()))?;
+            .ok_or_else(|| PaperError::NoSummary(batch::shown(file).display().to_string()))?;
         let series = read_series(&dir.join(sim::record::TIMESERIES_FILE), &channels())?;
         runs.push(CaseRun {
             case: *case,
@@ -138,6 +146,25 @@ pub fn write_comparison(
         source,
     })?;
     Ok(path)
+}
+
+/// `scenarios/paper/x.toml: rolled over at 11.88 s`, for the progress line.
+fn outcome(file: &Path, run: &Result<Summary, String>) -> String {
+    let what = match run {
+        Err(problem) => format!("could not run: {problem}"),
+        Ok(s) if s.status == sim::metrics::Status::Failed => {
+            format!("FAILED: {}", s.failure.as_deref().unwrap_or_default())
+        }
+        Ok(s) => match s.rollover_time_s {
+            Some(t) => format!("rolled over at {t:.2} s"),
+            None => format!(
+                "upright, least index {}",
+                s.min_index
+                    .map_or_else(|| "-".into(), |i| format!("{i:.3}"))
+            ),
+        },
+    };
+    format!("{}: {what}", batch::shown(file).display())
 }
 
 fn read_series(

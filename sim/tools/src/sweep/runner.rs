@@ -3,7 +3,7 @@
 //! as it finishes and the results table rewritten while that stays cheap; the tables and the
 //! map at the end.
 
-use super::progress::{Progress, ProgressView};
+use super::progress::{self, Progress};
 use super::record::{CaseRecord, CaseStatus};
 use super::results::{RESULTS_FILE, results_csv, write_outputs};
 use super::store::{
@@ -187,7 +187,7 @@ pub fn run(sweep: &Sweep, opts: &Options) -> Result<SweepOutcome, SweepRunError>
         }
     }
 
-    let progress = ProgressView::new(opts.progress, todo.len(), skipped);
+    let progress = progress::view(opts.progress, todo.len(), skipped);
     let state = Mutex::new(State {
         records: done,
         failed: 0,
@@ -215,7 +215,7 @@ pub fn run(sweep: &Sweep, opts: &Options) -> Result<SweepOutcome, SweepRunError>
             CaseStatus::Failed => st.failed += 1,
             CaseStatus::Error => st.errors += 1,
         }
-        progress.finished(sweep, &record);
+        progress::finished(&progress, sweep, &record);
         st.records.insert(case.id, record);
         // The table after every case, unless rewriting it has become dear (a sweep of many
         // thousand cases): then at most a tenth of the time goes to it. The records are the

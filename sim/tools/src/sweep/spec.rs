@@ -227,7 +227,30 @@ impl Sweep {
             file: file.clone(),
             source,
         })?;
-        Self::from_str_with_base(&text, &file, path.parent().unwrap_or(Path::new(".")))
+        let folder = path.parent().unwrap_or(Path::new("."));
+        let sweep = Self::from_str_with_base(&text, &file, folder)?;
+        if !sweep.base.is_file() {
+            let folder = match folder.as_os_str().is_empty() {
+                true => std::env::current_dir().unwrap_or_default(),
+                false => std::path::absolute(folder).unwrap_or_else(|_| folder.to_path_buf()),
+            };
+            let shown = crate::shipped::relative(&folder)
+                .unwrap_or(&folder)
+                .display()
+                .to_string();
+            return Err(SweepError::Invalid {
+                file,
+                problems: vec![Problem::new(
+                    "base",
+                    format!(
+                        "no scenario file {:?}: resolved against {shown}, the sweep file's \
+                         folder (paths in a sweep file are relative to it)",
+                        sweep.base_as_written
+                    ),
+                )],
+            });
+        }
+        Ok(sweep)
     }
 
     /// [`Sweep::load`] for text already read; `file` names it in errors.

@@ -1,0 +1,245 @@
+//! The scenarios and assets shipped in the binary, addressable by name from any directory.
+//!
+//! `scenarios/` and `assets/` are embedded when the binary is built. A command given a path
+//! that does not exist looks it up among them: `paper/drive_turn_30deg_5ms`,
+//! `scenarios/paper/drive_turn_30deg_5ms.toml` and `sweeps/smoke_short_turns.sweep.toml` all name
+//! shipped files, `paper` or `validation` a shipped folder. The shipped tree is written out once
+//! to a folder named by its contents (under `$XDG_CACHE_HOME/chassis-sim`, `~/.cache/chassis-sim`,
+//! or the temporary folder), so the paths inside the scenarios (a rule base, a chassis, a golden
+//! trace: relative to the scenario file) resolve as in the repository, and the resolved
+//! `scenario.toml` of a run stays rerunnable.
+
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+
+mod embedded {
+    include!(concat!(env!("OUT_DIR"), "/shipped.rs"));
+}
+
+/// Why the shipped tree could not be written out.
+#[derive(Debug, thiserror::Error)]
+pub enum ShippedError {
+    #[error("cannot write the shipped scenarios to {path}: {source}")]
+    Write {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error(
+        "{name}: no such file or folder here ({cwd}), and no shipped scenario of that name; \
+         shipped: {list}"
+    )]
+    Unknown {
+        name: String,
+        cwd: String,
+        list: String,
+    },
+    #[error("{0}: no such file or folder")]
+    Missing(String),
+}
+
+/// The shipped files, each as its path from the repository root (`scenarios/paper/x.toml`) and
+/// its bytes, in path order.
+pub fn files() -> &'static [(&'static str, &'static [u8])] {
+    embedded::FILES
+}
+
+/// The shipped scenario files (not sweep files, not golden traces), as their names under
+/// `scenarios/` without the extension: `paper/drive_turn_30deg_9ms`.
+pub fn scenario_names() -> Vec<&'static str> {
+    files()
+        .iter()
+        .filter_map(|(path, _)| path.strip_prefix("scenarios/"))
+        .filter(|p| p.ends_with(".toml") && !p.ends_with(".sweep.toml"))
+        .filter_map(|p| p.strip_suffix(".toml"))
+        .collect()
+}
+
+/// The folder the shipped tree is written to (written when missing or changed): it holds
+/// `scenarios/` and `assets/` as in the repository.
+pub fn root() -> Result<PathBuf, ShippedError> {
+    let dir = root_path();
+    if !matches(dir) {
+        write_tree(dir.parent().unwrap_or(dir), dir)?;
+    }
+    Ok(dir.to_path_buf())
+}
+
+/// Where the shipped tree is (or would be) written: named by the hash of its contents.
+fn root_path() -> &'static Path {
+    static ROOT: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    ROOT.get_or_init(|| {
+        let mut hash = sim::stable::Fnv1a::new();
+        for (path, bytes) in files() {
+            hash.write(path.as_bytes());
+            hash.write(&(bytes.len() as u64).to_le_bytes());
+            hash.write(bytes);
+        }
+        cache_base().join(format!("shipped-{}", hash.hex()))
+    })
+}
+
+/// A path inside the written-out shipped tree as the repository names it
+/// (`scenarios/paper/x.toml`); `None` for any other path.
+pub fn relative(path: &Path) -> Option<&Path> {
+    path.strip_prefix(root_path()).ok()
+}
+
+/// `path` as given when it exists; otherwise (a relative path inside this folder) the shipped
+/// file or folder of that name, written out; otherwise an error listing what is shipped.
+pub fn resolve(path: &Path) -> Result<PathBuf, ShippedError> {
+    if path.exists() {
+        return Ok(path.to_path_buf());
+    }
+    if path.is_absolute() || path.starts_with("..") {
+        return Err(ShippedError::Missing(path.display().to_string()));
+    }
+    match lookup(&path.to_string_lossy()) {
+        Some(rel) => Ok(root()?.join(rel)),
+        None => Err(ShippedError::Unknown {
+            name: path.display().to_string(),
+            cwd: std::env::current_dir()
+                .map(|d| d.display().to_string())
+                .unwrap_or_else(|_| ".".into()),
+            list: scenario_names().join(", "),
+        }),
+    }
+}
+
+/// The shipped scenarios folder, written out.
+pub fn scenarios() -> Result<PathBuf, ShippedError> {
+    Ok(root()?.join("scenarios"))
+}
+
+/// The shipped path (from the repository root) that `name` stands for: as written, under
+/// `scenarios/`, with `.toml` added, or a folder of them.
+fn lookup(name: &str) -> Option<String> {
+    let name = name.trim_start_matches("./").trim_end_matches('/');
+    if name.is_empty() {
+        return None;
+    }
+    let candidates = [
+        name.to_string(),
+        format!("{name}.toml"),
+        format!("scenarios/{name}"),
+        format!("scenarios/{name}.toml"),
+    ];
+    let files = files();
+    for c in &candidates {
+        if files.iter().any(|(p, _)| p == c) {
+            return Some(c.clone());
+        }
+    }
+    candidates
+        .into_iter()
+        .find(|c| files.iter().any(|(p, _)| p.starts_with(&format!("{c}/"))))
+}
+
+fn cache_base() -> PathBuf {
+    let cache = std::env::var_os("XDG_CACHE_HOME")
+        .filter(|v| !v.is_empty())
+        .map(PathBuf::from)
+        .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cache")));
+    match cache {
+        Some(c) if c.is_absolute() => c.join("chassis-sim"),
+        _ => std::env::temp_dir().join("chassis-sim"),
+    }
+}
+
+/// Whether `dir` holds every shipped file with its shipped bytes.
+fn matches(dir: &Path) -> bool {
+    files()
+        .iter()
+        .all(|(path, bytes)| std::fs::read(dir.join(path)).is_ok_and(|on_disk| on_disk == *bytes))
+}
+
+/// Write the tree into a staging folder beside `dir` and move it into place; a tree another
+/// process has put there meanwhile is kept (it has the same contents).
+fn write_tree(base: &Path, dir: &Path) -> Result<(), ShippedError> {
+    let failed = |path: &Path| {
+        let path = path.to_path_buf();
+        move |source| ShippedError::Write { path, source }
+    };
+    std::fs::create_dir_all(base).map_err(failed(base))?;
+    let staging = base.join(format!(
+        ".{}.partial-{}",
+        dir.file_name().unwrap_or_default().to_string_lossy(),
+        std::process::id()
+    ));
+    let _ = std::fs::remove_dir_all(&staging);
+    for (path, bytes) in files() {
+        let file = staging.join(path);
+        if let Some(parent) = file.parent() {
+            std::fs::create_dir_all(parent).map_err(failed(parent))?;
+        }
+        let mut f = std::fs::File::create(&file).map_err(failed(&file))?;
+        f.write_all(bytes).map_err(failed(&file))?;
+    }
+    if dir.exists() && !matches(dir) {
+        // A changed or partial copy (edited by hand, say): replaced whole.
+        let _ = std::fs::remove_dir_all(dir);
+    }
+    match std::fs::rename(&staging, dir) {
+        Ok(()) => Ok(()),
+        Err(_) if matches(dir) => {
+            let _ = std::fs::remove_dir_all(&staging);
+            Ok(())
+        }
+        Err(e) => {
+            let _ = std::fs::remove_dir_all(&staging);
+            Err(failed(dir)(e))
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_default_scenario_and_its_assets_are_shipped() {
+        let names: Vec<&str> = files().iter().map(|(p, _)| *p).collect();
+        for f in [
+            "scenarios/paper/drive_turn_30deg_9ms.toml",
+            "scenarios/sweeps/paper_speed_articulation.sweep.toml",
+            "scenarios/regression/park_hold.golden.csv",
+            "assets/chassis/forest_6wl.toml",
+            "assets/fuzzy/anti_rollover_e_ec.toml",
+        ] {
+            assert!(names.contains(&f), "{f} not shipped");
+        }
+        let default = files()
+            .iter()
+            .find(|(p, _)| *p == "scenarios/paper/drive_turn_30deg_9ms.toml")
+            .map(|(_, b)| *b);
+        assert_eq!(
+            default,
+            Some(sim::scenario::DEFAULT_SCENARIO_TOML.as_bytes())
+        );
+    }
+
+    #[test]
+    fn names_find_files_and_folders_in_every_spelling() {
+        for name in [
+            "paper/drive_turn_30deg_5ms",
+            "paper/drive_turn_30deg_5ms.toml",
+            "scenarios/paper/drive_turn_30deg_5ms",
+            "./scenarios/paper/drive_turn_30deg_5ms.toml",
+        ] {
+            assert_eq!(
+                lookup(name).as_deref(),
+                Some("scenarios/paper/drive_turn_30deg_5ms.toml"),
+                "{name}"
+            );
+        }
+        assert_eq!(lookup("paper").as_deref(), Some("scenarios/paper"));
+        assert_eq!(lookup("paper/").as_deref(), Some("scenarios/paper"));
+        assert_eq!(
+            lookup("sweeps/smoke_short_turns.sweep.toml").as_deref(),
+            Some("scenarios/sweeps/smoke_short_turns.sweep.toml")
+        );
+        assert_eq!(lookup("paper/drive_turn_30deg"), None);
+        assert_eq!(lookup(""), None);
+        assert!(scenario_names().contains(&"validation/tilt_table_straight"));
+        assert!(!scenario_names().iter().any(|n| n.contains("sweep")));
+    }
+}

@@ -1,0 +1,207 @@
+//! A run's summary in words: what `chassis-sim run` prints.
+//!
+//! The verdict first (upright, rolled over and why, or failed and why), then the figures an
+//! engineer reads next, each with its time and where on the machine: the least stable index and
+//! its edge, the first lift-off (any, downhill, after the turn starts) by tyre, side and place,
+//! the peak cylinder force against its rating, the articulation, the run's speed and the files
+//! written. `summary.json` keeps every figure at full precision; this is its reading.
+
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+use chassis_model::{Chassis, Side, Tyre, WheelMount};
+use sim::metrics::{LiftoffEvent, Status, Summary};
+use sim::scenario::{Manoeuvre, Scenario};
+
+/// What the summary is read against: the scenario and chassis of the run, and its files.
+#[derive(Debug)]
+pub struct Context<'a> {
+    pub scenario: &'a Scenario,
+    pub chassis: &'a Chassis,
+    /// Where the scenario came from, as the user named it.
+    pub source: &'a str,
+    /// The files the run wrote, as the user would open them.
+    pub files: Vec<PathBuf>,
+}
+
+/// The summary of one run as text, one figure a line, ending in a newline.
+pub fn describe(summary: &Summary, cx: &Context<'_>) -> String {
+    let mut text = String::new();
+    let s = cx.scenario;
+    let _ = writeln!(text, "{}: {}", s.name, cx.source);
+    let _ = writeln!(text, "{}", verdict_line(summary, s));
+    let mut row = |label: &str, value: String| {
+        let _ = writeln!(text, "  {label:<24} {value}");
+    };
+    let uphill = s.terrain.uphill_side();
+    let downhill = uphill.opposite();
+    if let Some(i) = summary.min_index {
+        let axis = cx.chassis.tilt_axis(downhill).map(|t| t.number);
+        row(
+            "least stable index",
+            format!(
+                "{i:.3} (γ = {:.1}°) at {}, whole machine about the {}-{} axis",
+                i.atan().to_degrees(),
+                time(summary.min_index_time_s),
+                axis[0],
+                axis[1]
+            ),
+        );
+    }
+    if let Some(i) = summary.min_index_polygon {
+        let edge = summary
+            .min_index_polygon_edge
+            .as_deref()
+            .map_or(String::new(), |e| format!(", edge {e}"));
+        row(
+            "least polygon index",
+            format!(
+                "{i:.3} (γ = {:.1}°) at {}{edge}",
+                i.atan().to_degrees(),
+                time(summary.min_index_polygon_time_s)
+            ),
+        );
+    }
+    let events = &summary.liftoff_events;
+    row("first lift-off", liftoff(first(events, |_| true), uphill));
+    row(
+        "first downhill lift-off",
+        liftoff(first(events, |e| tyre(e).side == downhill), uphill),
+    );
+    if let Manoeuvre::DriveTurn(d) = &s.manoeuvre {
+        row(
+            "first after turn start",
+            format!(
+                "{} (the turn starts at {:.2} s)",
+                liftoff(first(events, |e| e.time_s >= d.turn_start_s), uphill),
+                d.turn_start_s
+            ),
+        );
+    }
+    let unloaded: Vec<String> = Tyre::ALL
+        .iter()
+        .zip(&summary.tyre_unloaded_fraction)
+        .filter(|&(_, &f)| f >= 0.005)
+        .map(|(t, f)| format!("tyre {} {:.0} %", t.number, 100.0 * f))
+        .collect();
+    if !unloaded.is_empty() {
+        row("time unloaded", unloaded.join(", "));
+    }
+    if let Some(f) = summary.max_cylinder_force_n {
+        let rating = cx.chassis.ratings().max_push_n;
+        let which = summary
+            .max_cylinder_force_cylinder
+            .as_deref()
+            .map_or(String::new(), |c| format!(" ({})", c.replace('_', " ")));
+        row(
+            "peak cylinder force",
+            format!(
+                "{:.1} kN{which}, {:.0} % of the {:.0} kN thrust rating",
+                f / 1e3,
+                100.0 * f / rating,
+                rating / 1e3
+            ),
+        );
+    }
+    if let Some(a) = summary.max_abs_articulation_deg {
+        row("largest articulation", format!("{a:.1}°"));
+    }
+    if let Some(d) = summary.tilt_liftoff_deg {
+        row("tilt table lift-off", format!("{d:.2}°"));
+    }
+    if let Some(d) = summary.tilt_tip_deg {
+        row("tilt table tip", format!("{d:.2}°"));
+    }
+    if let Some(v) = summary.circle_liftoff_speed_m_s {
+        row("circle lift-off speed", format!("{v:.2} m/s"));
+    }
+    if let (Some(rt), Some(sps)) = (summary.realtime_factor, summary.steps_per_s) {
+        row(
+            "speed",
+            format!(
+                "{rt:.1}× real time ({sps:.0} steps/s, {} steps)",
+                summary.steps
+            ),
+        );
+    }
+    let files: Vec<String> = cx.files.iter().map(|f| f.display().to_string()).collect();
+    row("files", files.join(", "));
+    text
+}
+
+/// The first line: the run's outcome and its cause.
+fn verdict_line(summary: &Summary, s: &Scenario) -> String {
+    if summary.status == Status::Failed {
+        return format!(
+            "FAILED: {}",
+            summary
+                .failure
+                .as_deref()
+                .unwrap_or("the run did not finish")
+        );
+    }
+    match (summary.rollover, summary.rollover_time_s) {
+        (true, Some(t)) => {
+            let cause = summary.rollover_cause.as_deref().unwrap_or_default();
+            let why = match cause.split_once(':') {
+                Some(("roll_limit", frame)) => format!(
+                    "the {} rolled past {:.0}° from the slope",
+                    frame.replace('_', " "),
+                    s.rollover.roll_limit_deg
+                ),
+                Some(("body_contact", body)) => {
+                    format!("the {} touched the ground", body.replace('_', " "))
+                }
+                _ => cause.to_string(),
+            };
+            format!("ROLLED OVER at {t:.2} s: {why}")
+        }
+        _ => format!(
+            "UPRIGHT: no rollover in {:.2} s",
+            s.manoeuvre.duration_s(&s.terrain)
+        ),
+    }
+}
+
+fn time(t: Option<f64>) -> String {
+    t.map_or_else(|| "-".to_string(), |t| format!("{t:.2} s"))
+}
+
+fn tyre(e: &LiftoffEvent) -> Tyre {
+    Tyre::ALL[usize::from(e.tyre.clamp(1, 6) - 1)]
+}
+
+/// The earliest lift-off that `keep` keeps (events are confirmed in step order, not onset order).
+fn first(events: &[LiftoffEvent], keep: impl Fn(&LiftoffEvent) -> bool) -> Option<&LiftoffEvent> {
+    events
+        .iter()
+        .filter(|e| keep(e))
+        .min_by(|a, b| a.time_s.total_cmp(&b.time_s))
+}
+
+/// `tyre 1 (left front, uphill) at 0.35 s`, or `none`.
+fn liftoff(e: Option<&LiftoffEvent>, uphill: Side) -> String {
+    let Some(e) = e else {
+        return "none".to_string();
+    };
+    let t = tyre(e);
+    let place = match t.mount {
+        WheelMount::BogieFront => "front",
+        WheelMount::BogieRear => "middle",
+        WheelMount::RearLeg => "rear",
+    };
+    let slope = if t.side == uphill {
+        "uphill"
+    } else {
+        "downhill"
+    };
+    format!(
+        "tyre {} ({} {place}, {slope}) at {:.2} s",
+        t.number,
+        t.side.name(),
+        e.time_s
+    )
+}
+
+#[cfg(test)]
+mod tests;
