@@ -68,6 +68,7 @@ fn fast_shipped_scenarios_meet_their_expectations() {
     // Table 1's waist range holds before any rollover (the steady circle's and the long
     // park's fixed waist never comes near it).
     let mut seen = 0;
+    let mut stale = Vec::new();
     for checked in &report.scenarios {
         let file = std::path::Path::new(&checked.file);
         let summary = batch::run_dir(&out, file).join(SUMMARY_FILE);
@@ -81,9 +82,83 @@ fn fast_shipped_scenarios_meet_their_expectations() {
             "{}: the waist reached {articulation}° against its ±30°",
             summary.display()
         );
+        stale.extend(stale_quotes(file, &s));
         seen += 1;
     }
     assert_eq!(seen, report.scenarios.len());
+    assert!(
+        stale.is_empty(),
+        "quoted values that are not the runs':\n{}",
+        stale.join("\n")
+    );
+}
+
+/// A bound's comment that quotes what the run measured (`# the rated thrust; measured 23.6 kN`)
+/// must quote this run: the figure, to the quoted digits (kN read as thousands of newtons).
+/// The quotes that do not.
+fn stale_quotes(file: &Path, summary: &Summary) -> Vec<String> {
+    let mut stale = Vec::new();
+    let text = std::fs::read_to_string(repo(&file.display().to_string())).expect("the file");
+    let expect = text.split("\n[expect]").nth(1).unwrap_or_default();
+    for line in expect.lines() {
+        let (Some((key, _)), Some((_, comment))) = (line.split_once('='), line.split_once('#'))
+        else {
+            continue;
+        };
+        let Some(quoted) = comment.split("measured ").nth(1) else {
+            continue;
+        };
+        let mut words = quoted.split_whitespace();
+        let number = words
+            .next()
+            .unwrap_or_default()
+            .trim_end_matches([',', ';', ')']);
+        let scale = if words.next() == Some("kN") { 1e3 } else { 1.0 };
+        let Some(Some(value)) = sim::metrics::figure(summary, key.trim()) else {
+            panic!(
+                "{}: `{}` quotes a measured value of no figure",
+                file.display(),
+                line.trim()
+            );
+        };
+        let decimals = number.split('.').nth(1).map_or(0, str::len);
+        let measured = format!("{:.decimals$}", value / scale);
+        if measured != number {
+            stale.push(format!(
+                "{}: `{}` quotes {number}, the run measured {measured}",
+                file.display(),
+                line.trim()
+            ));
+        }
+    }
+    // The paper cases' prose: "This model rolls over at 13.05 s (minimum index -0.398 before
+    // it)", "This model rolls over here too, at 14.71 s".
+    for line in text.lines() {
+        let Some(rest) = line.split("This model rolls over ").nth(1) else {
+            continue;
+        };
+        let rest = rest
+            .trim_start_matches("here too, ")
+            .trim_start_matches("at ");
+        let mut quotes = vec![("rollover_time_s", rest.split(' ').next())];
+        if let Some(index) = rest.split("(minimum index ").nth(1) {
+            quotes.push(("min_index", index.split(' ').next()));
+        }
+        for (figure, number) in quotes {
+            let number = number.unwrap_or_default();
+            let value = sim::metrics::figure(summary, figure).flatten();
+            let decimals = number.split('.').nth(1).map_or(0, str::len);
+            let measured = value.map(|v| format!("{v:.decimals$}"));
+            if measured.as_deref() != Some(number) {
+                stale.push(format!(
+                    "{}: `{}` quotes {figure} {number}, the run measured {measured:?}",
+                    file.display(),
+                    line.trim()
+                ));
+            }
+        }
+    }
+    stale
 }
 
 fn check_dir(dir: &Path, out: &Path, update_golden: bool) -> check::CheckOutcome {
