@@ -218,6 +218,7 @@ fn run_writes_the_results_and_reports_the_summary() {
         out.to_str().expect("utf-8"),
         "--set",
         "manoeuvre.duration_s=1",
+        "--json",
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("summary JSON");
