@@ -25,7 +25,7 @@ pub enum ShippedError {
         source: std::io::Error,
     },
     #[error(
-        "{name}: no such file or folder here ({cwd}), and no shipped scenario of that name; \
+        "{name}: no such file or folder here ({cwd}), and nothing shipped of that name; \
          shipped: {list}"
     )]
     Unknown {
@@ -51,6 +51,15 @@ pub fn scenario_names() -> Vec<&'static str> {
         .filter_map(|(path, _)| path.strip_prefix("scenarios/"))
         .filter(|p| p.ends_with(".toml") && !p.ends_with(".sweep.toml"))
         .filter_map(|p| p.strip_suffix(".toml"))
+        .collect()
+}
+
+/// The shipped sweep files, as their names under `scenarios/`: `sweeps/x.sweep.toml`.
+pub fn sweep_names() -> Vec<&'static str> {
+    files()
+        .iter()
+        .filter_map(|(path, _)| path.strip_prefix("scenarios/"))
+        .filter(|p| p.ends_with(".sweep.toml"))
         .collect()
 }
 
@@ -100,7 +109,11 @@ pub fn resolve(path: &Path) -> Result<PathBuf, ShippedError> {
             cwd: std::env::current_dir()
                 .map(|d| d.display().to_string())
                 .unwrap_or_else(|_| ".".into()),
-            list: scenario_names().join(", "),
+            list: scenario_names()
+                .into_iter()
+                .chain(sweep_names())
+                .collect::<Vec<_>>()
+                .join(", "),
         }),
     }
 }

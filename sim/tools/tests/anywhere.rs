@@ -125,7 +125,8 @@ fn a_shipped_scenario_runs_by_name_and_an_upright_run_says_so() {
     let e = stderr(&o);
     assert!(
         e.contains("paper/no_such_case: no such file or folder here")
-            && e.contains("paper/drive_turn_30deg_5ms"),
+            && e.contains("paper/drive_turn_30deg_5ms")
+            && e.contains("sweeps/smoke_short_turns.sweep.toml"),
         "{e}"
     );
 }

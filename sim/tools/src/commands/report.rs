@@ -28,6 +28,9 @@ pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
     let jobs = args.jobs.unwrap_or_else(sim_tools::batch::default_jobs);
     let runs = std::env::temp_dir().join(format!("chassis_sim_report_{}", std::process::id()));
     let scenarios = match &args.scenarios {
+        Some(dir) if !dir.is_dir() => {
+            anyhow::bail!("--scenarios {}: no such folder", dir.display())
+        }
         Some(dir) => dir.clone(),
         None => sim_tools::shipped::scenarios()?.join("paper"),
     };
