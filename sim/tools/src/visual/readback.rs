@@ -28,6 +28,8 @@ pub struct Recording {
     pub recording_ids: Vec<String>,
     pub application_ids: Vec<String>,
     chunks: Vec<Chunk>,
+    /// The layout (blueprint) store's chunks.
+    layout: Vec<Chunk>,
     /// Messages of the layout (blueprint) store.
     pub blueprint_messages: usize,
     /// Whether the file ends with its footer (the index a finished file carries).
@@ -51,6 +53,7 @@ impl Recording {
             recording_ids: Vec::new(),
             application_ids: Vec::new(),
             chunks: Vec::new(),
+            layout: Vec::new(),
             blueprint_messages: 0,
             has_footer: false,
         };
@@ -59,6 +62,10 @@ impl Recording {
             let id = msg.store_id();
             if id.kind() != StoreKind::Recording {
                 r.blueprint_messages += 1;
+                if let LogMsg::ArrowMsg(_, arrow) = &msg {
+                    let chunk = Chunk::from_arrow_msg(arrow).map_err(|e| decode(e.to_string()))?;
+                    r.layout.push(chunk);
+                }
                 continue;
             }
             match &msg {
@@ -82,10 +89,42 @@ impl Recording {
     }
 
     fn of(&self, entity: &str) -> impl Iterator<Item = &Chunk> {
-        let entity = entity.trim_start_matches('/').to_string();
-        self.chunks
+        in_store(&self.chunks, entity)
+    }
+
+    /// The layout's entities (`viewport`, `container/<id>`, `view/<id>`, `view/<id>/<property>`,
+    /// …), without the leading `/`.
+    pub fn layout_entities(&self) -> BTreeSet<String> {
+        self.layout
             .iter()
-            .filter(move |c| c.entity_path().to_string().trim_start_matches('/') == entity)
+            .map(|c| {
+                c.entity_path()
+                    .to_string()
+                    .trim_start_matches('/')
+                    .to_string()
+            })
+            .collect()
+    }
+
+    /// Texts of one component of a layout entity (a view's name or origin), per row.
+    pub fn layout_texts(&self, entity: &str, component: rerun::ComponentIdentifier) -> Vec<String> {
+        in_store(&self.layout, entity)
+            .flat_map(|c| c.iter_slices::<String>(component).collect::<Vec<_>>())
+            .flatten()
+            .map(|s| s.as_str().to_string())
+            .collect()
+    }
+
+    /// Three-vector values of one component of a layout entity (an eye's position), per row.
+    pub fn layout_vec3s(
+        &self,
+        entity: &str,
+        component: rerun::ComponentIdentifier,
+    ) -> Vec<[f32; 3]> {
+        in_store(&self.layout, entity)
+            .flat_map(|c| c.iter_slices::<[f32; 3]>(component).collect::<Vec<_>>())
+            .flat_map(<[[f32; 3]]>::to_vec)
+            .collect()
     }
 
     /// Every entity with data, without the leading `/`.
@@ -142,6 +181,82 @@ impl Recording {
         rows.into_iter()
             .map(|(t, v)| (t as f64 * 1e-9, v))
             .collect()
+    }
+
+    /// The `sim_time` (s; `None` on a static row) of each row of `entity` that holds
+    /// `component`, and what `read` makes of that row's values, in time order (static first).
+    fn component_rows<'a, T>(
+        &'a self,
+        entity: &str,
+        component: rerun::ComponentIdentifier,
+        read: impl Fn(&'a Chunk) -> Vec<Vec<T>>,
+    ) -> Vec<(Option<f64>, Vec<T>)> {
+        let timeline = rerun::TimelineName::from_static_str(paths::TIMELINE);
+        let mut rows = Vec::new();
+        for c in self.of(entity) {
+            let Some(list) = c.components().get_array(component) else {
+                continue;
+            };
+            // The slices skip null rows: keep the times of the others.
+            let valid: Vec<usize> = (0..c.num_rows()).filter(|&i| !list.is_null(i)).collect();
+            let times: Vec<Option<i64>> = match c.timelines().get(&timeline) {
+                Some(col) if !c.is_static() => {
+                    valid.iter().map(|&i| Some(col.times_raw()[i])).collect()
+                }
+                _ => vec![None; valid.len()],
+            };
+            rows.extend(times.into_iter().zip(read(c)));
+        }
+        rows.sort_by_key(|(t, _)| *t);
+        rows.into_iter()
+            .map(|(t, v)| (t.map(|ns| ns as f64 * 1e-9), v))
+            .collect()
+    }
+
+    /// Three-vector values (positions, translations, vectors) of one component, per row.
+    pub fn vec3s(
+        &self,
+        entity: &str,
+        component: rerun::ComponentIdentifier,
+    ) -> Vec<(Option<f64>, Vec<[f32; 3]>)> {
+        self.component_rows(entity, component, |c| {
+            c.iter_slices::<[f32; 3]>(component)
+                .map(<[[f32; 3]]>::to_vec)
+                .collect()
+        })
+    }
+
+    /// Colours (`0xRRGGBBAA`) of one component, per row.
+    pub fn colours(
+        &self,
+        entity: &str,
+        component: rerun::ComponentIdentifier,
+    ) -> Vec<(Option<f64>, Vec<[u8; 3]>)> {
+        self.component_rows(entity, component, |c| {
+            c.iter_slices::<u32>(component)
+                .map(|s| {
+                    s.iter()
+                        .map(|rgba| {
+                            let [r, g, b, _] = rgba.to_be_bytes();
+                            [r, g, b]
+                        })
+                        .collect()
+                })
+                .collect()
+        })
+    }
+
+    /// Texts (labels, documents) of one component, per row.
+    pub fn texts(
+        &self,
+        entity: &str,
+        component: rerun::ComponentIdentifier,
+    ) -> Vec<(Option<f64>, Vec<String>)> {
+        self.component_rows(entity, component, |c| {
+            c.iter_slices::<String>(component)
+                .map(|s| s.iter().map(|t| t.as_str().to_string()).collect())
+                .collect()
+        })
     }
 
     /// The series' names of a plot.
@@ -225,4 +340,11 @@ impl Recording {
         rows.sort();
         rows
     }
+}
+
+fn in_store<'a>(chunks: &'a [Chunk], entity: &str) -> impl Iterator<Item = &'a Chunk> {
+    let entity = entity.trim_start_matches('/').to_string();
+    chunks
+        .iter()
+        .filter(move |c| c.entity_path().to_string().trim_start_matches('/') == entity)
 }
