@@ -4,17 +4,22 @@
 //! every logged step; it logs
 //!
 //! - once, statically: the ground (a plane's checkered patch, or the heightfield's mesh), every
-//!   body's shape in its own frame (`world/machine/<body>`), the series' names, the styles and
-//!   the default layout (the 3D view beside the plots);
+//!   body's shape in its own frame (`world/machine/<body>`), gravity ("g"), the slope's uphill
+//!   direction and a level line beside the machine (`world/follow/...`), the series' names and
+//!   colours, the styles and the default layout ([`layout`]: the 3D view following the machine,
+//!   the step's numbers and the events under it, the plots beside);
 //! - every `output.visual_period_s` (rounded to whole logged steps): each body's pose, the
-//!   barrels coloured by |force| over its push or pull limit, the contact normal forces as
-//!   arrows (the machine's weight is three metres), the support polygon of the loaded
-//!   contacts, the downhill tilt axis (2-6), the CM and the line of its effective force
-//!   m·(g − a) down to the ground;
+//!   barrels coloured by |force| on a scale of twice the heaviest static cylinder load, the
+//!   tyres black on the ground and red lifted, the contact normal forces as arrows (the
+//!   machine's weight is three metres), the support polygon of the loaded contacts, the
+//!   downhill tilt axis (2-6), the CM and the line of its effective force m·(g − a) down to the
+//!   ground, and the ground point under the CM (`world/follow`, the 3D view's origin);
 //! - every logged step: every `timeseries.csv` column on the `sim_time` timeline
-//!   (`plots/...`, [`series::groups`]);
+//!   (`plots/...`, [`series::groups`]), the stability angles atan(index) in degrees, and the
+//!   step's time, speed, articulation, roll and indices as text (`overlay`);
 //! - events as a text log (`events`): lift-offs, rollover, saturation setting in, the end
-//!   of the run and a divergence.
+//!   of the run and a divergence; the rollover also as a label in the scene
+//!   (`world/rollover`) and a point on the stability angles' plot.
 //!
 //! Temporal data is collected and sent in columns about every two simulated seconds, and once
 //! more at the end (also when the recorder is dropped on an error), which keeps the cost of the
@@ -29,6 +34,7 @@
 //! recording back for comparisons.
 
 mod layout;
+mod overlay;
 pub mod paths;
 pub mod readback;
 mod scene;
@@ -45,15 +51,21 @@ use sim::stable::Fnv1a;
 use std::path::{Path, PathBuf};
 
 #[cfg(test)]
-use scene::{force_colour, force_line_foot};
+use scene::{force_colour, force_line_foot, force_scale_n, uphill_arrow};
 #[cfg(test)]
 use shapes::{heightfield_mesh, leg_bars, patch_offset, plane_patch};
+
+pub use scene::LIFTED_TYRE_COLOUR;
+pub use shapes::TYRE_COLOUR;
 
 /// The application id every recording carries.
 pub const APPLICATION_ID: &str = "chassis-sim";
 
 /// Temporal data is sent after this much simulated time has been collected, s.
 const FLUSH_PERIOD_S: f64 = 2.0;
+
+/// The rollover's label stands this far above the CM, m.
+const ROLLOVER_LABEL_RISE_M: f64 = 1.5;
 
 /// A saturation flag that comes back within this time of its last report is not reported again.
 const SATURATION_QUIET_S: f64 = 1.0;
@@ -179,6 +191,9 @@ struct Run {
     scene: scene::SceneConfig,
     frames: scene::SceneBuffer,
     series: series::SeriesBuffer,
+    overlay: overlay::OverlayBuffer,
+    /// The barrels' colour scale, N, set on the first logged step ([`scene::force_scale_n`]).
+    force_scale_n: Option<f64>,
     /// Logged steps per 3D frame.
     frame_every: u64,
     /// Logged steps per flush.
@@ -250,6 +265,7 @@ impl Recorder {
         if let Some(run) = &mut self.run {
             run.frames.flush(&self.rec, &run.scene)?;
             run.series.flush(&self.rec)?;
+            run.overlay.flush(&self.rec)?;
         }
         Ok(())
     }
@@ -272,6 +288,7 @@ impl Recorder {
         if let Some(r) = &tick.outcome.rollover {
             let text = format!("rollover: {}", r.cause.code());
             self.event(t, rerun::TextLogLevel::ERROR, text)?;
+            self.rollover_markers(r.time_s, &tick.outcome.metrics)?;
         }
         let Some(run) = &mut self.run else {
             return Ok(());
@@ -297,6 +314,32 @@ impl Recorder {
             self.event(t, rerun::TextLogLevel::INFO, text)?;
         }
         Ok(())
+    }
+}
+
+impl Recorder {
+    /// The rollover, marked where and when it happened: a label over the CM in the scene, a point
+    /// on the whole machine's stability angle in its plot.
+    fn rollover_markers(
+        &self,
+        time_s: f64,
+        m: &sim::metrics::Metrics,
+    ) -> rerun::RecordingStreamResult<()> {
+        self.rec.set_duration_secs(paths::TIMELINE, time_s);
+        self.rec.log(
+            paths::ROLLOVER,
+            // Above the CM, so the label stands clear of the machine.
+            &rerun::Points3D::new([shapes::arr(
+                &(m.cm_m + ROLLOVER_LABEL_RISE_M * nalgebra::Vector3::z()),
+            )])
+            .with_colors([[230, 30, 30]])
+            .with_radii([0.12_f32])
+            .with_labels([format!("rollover, t = {time_s:.2} s")]),
+        )?;
+        self.rec.log(
+            paths::ROLLOVER_MARKER,
+            &rerun::Scalars::single(series::stability_angle_deg(m.index_whole.index)),
+        )
     }
 }
 
@@ -359,9 +402,8 @@ impl RunObserver for Recorder {
             ((start.scenario.output.visual_period_s / log_period_s).round() as u64).max(1);
         let flush_every = ((FLUSH_PERIOD_S / log_period_s).round() as u64).max(1);
         let series = series::SeriesBuffer::new(start.columns);
-        layout::blueprint(&series.groups)
-            .send(rec, rerun::blueprint::BlueprintActivation::default())
-            .map_err(boxed)?;
+        let weight_n = start.chassis.total_mass() * chassis_model::GRAVITY_M_S2;
+        layout::send(rec, &series.groups, start.terrain, weight_n).map_err(boxed)?;
         rec.send_recording_name(start.scenario.name.as_str())
             .map_err(boxed)?;
         rec.log_static(paths::WORLD, &rerun::ViewCoordinates::RIGHT_HAND_Z_UP())
@@ -369,12 +411,16 @@ impl RunObserver for Recorder {
         shapes::log_ground(rec, start.terrain).map_err(boxed)?;
         shapes::log_machine(rec, start.chassis).map_err(boxed)?;
         scene::log_styles(rec).map_err(boxed)?;
+        scene::log_markers(rec, start.terrain).map_err(boxed)?;
+        overlay::OverlayBuffer::log_format(rec).map_err(boxed)?;
         series.log_names(rec).map_err(boxed)?;
         let scene = scene::SceneConfig::new(start.chassis, start.terrain);
         self.run = Some(Run {
             frames: scene::SceneBuffer::new(&scene),
             scene,
             series,
+            overlay: overlay::OverlayBuffer::default(),
+            force_scale_n: None,
             frame_every,
             flush_every,
             ticks: 0,
@@ -398,8 +444,13 @@ impl RunObserver for Recorder {
         sim::record::metric_values(&tick.outcome.metrics, &mut run.row);
         run.row.extend_from_slice(tick.extra);
         run.series.push(tick.time_s, &run.row);
+        let forces = tick.sample.cylinders.map(|c| c.force_n);
+        let scale = *run
+            .force_scale_n
+            .get_or_insert_with(|| scene::force_scale_n(&forces, &run.scene.ratings));
+        run.overlay.push(&tick.outcome.metrics, scale);
         if run.ticks.is_multiple_of(run.frame_every) {
-            run.frames.push(&run.scene, tick);
+            run.frames.push(&run.scene, tick, scale);
         }
         let full = run.ticks.is_multiple_of(run.flush_every);
         self.step_events(tick).map_err(boxed)?;

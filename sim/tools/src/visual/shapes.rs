@@ -14,7 +14,8 @@ use sim::terrain::Terrain;
 
 pub(super) const FRAME_COLOUR: [u8; 3] = [222, 160, 32];
 const LEG_COLOUR: [u8; 3] = [72, 76, 82];
-const TYRE_COLOUR: [u8; 3] = [34, 34, 36];
+/// A tyre on the ground.
+pub const TYRE_COLOUR: [u8; 3] = [34, 34, 36];
 const SPOKE_COLOUR: [u8; 3] = [200, 200, 200];
 const ROD_COLOUR: [u8; 3] = [214, 218, 224];
 const LEG_RADIUS_M: f32 = 0.035;
@@ -23,7 +24,7 @@ const BARREL_WALL_M: f64 = 0.012;
 
 /// A plane's patch: cells of this size, checkered, this many each way of its centre.
 pub(super) const PATCH_CELL_M: f64 = 1.0;
-const PATCH_HALF_CELLS: [i32; 2] = [5, 4];
+const PATCH_HALF_CELLS: [i32; 2] = [16, 7];
 /// The most samples a heightfield's mesh keeps each way; larger grids are thinned evenly.
 const MESH_MAX_SAMPLES: usize = 600;
 
@@ -126,9 +127,10 @@ pub(super) fn log_machine(
         let path = paths::body(BodyId::Wheel(t));
         rec.log_static(
             path.as_str(),
+            // No colour here: a static one would hide the colour logged with every frame, black
+            // on the ground and red lifted.
             &rerun::Cylinders3D::from_lengths_and_radii([w as f32], [r as f32])
                 .with_quaternions([z_to_y])
-                .with_colors([TYRE_COLOUR])
                 .with_fill_mode(rerun::FillMode::Solid),
         )?;
         rec.log_static(

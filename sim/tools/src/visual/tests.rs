@@ -14,7 +14,11 @@ fn every_column_is_in_exactly_one_plot() {
     let mut columns = sim::record::metric_columns();
     columns.extend(["target_speed_m_s", "ctrl_u_front_left"].map(String::from));
     let groups = series::groups(&columns);
-    let mut seen: Vec<usize> = groups.iter().flat_map(|g| g.columns.clone()).collect();
+    let mut seen: Vec<usize> = groups
+        .iter()
+        .filter(|g| !g.angle_of_index)
+        .flat_map(|g| g.columns.clone())
+        .collect();
     seen.sort_unstable();
     assert_eq!(seen, (1..columns.len()).collect::<Vec<_>>());
     let plot = |name: &str| groups.iter().find(|g| g.name == name).expect(name);
@@ -28,6 +32,14 @@ fn every_column_is_in_exactly_one_plot() {
             "index_polygon_static"
         ]
     );
+    let angles = plot("stability_angle_deg");
+    assert!(angles.angle_of_index);
+    assert_eq!(angles.columns, plot("stability_index").columns);
+    assert_eq!(angles.names[0], "gamma_whole_deg");
+    assert_eq!(
+        groups[0].name, "stability_angle_deg",
+        "the angles come first"
+    );
     assert_eq!(plot("wheel_load_n").columns.len(), 6);
     assert_eq!(plot("cylinder_force_n").columns.len(), 6);
     assert_eq!(plot("saturation").columns.len(), 6);
@@ -36,14 +48,90 @@ fn every_column_is_in_exactly_one_plot() {
 }
 
 #[test]
-fn barrels_go_from_blue_at_rest_to_red_at_the_limit() {
+fn barrels_go_from_blue_at_rest_to_red_at_the_scale() {
+    let scale = 8000.0;
+    assert_eq!(force_colour(0.0, scale), [70, 110, 170]);
+    assert_eq!(force_colour(4000.0, scale), [240, 210, 40]);
+    assert_eq!(force_colour(-4000.0, scale), [240, 210, 40]);
+    assert_eq!(force_colour(-scale, scale), [220, 30, 30]);
+    assert_eq!(force_colour(10.0 * scale, scale), [220, 30, 30]);
+}
+
+/// The scale is twice the heaviest static load in whole kilonewtons, so a cylinder at its static
+/// load is about yellow; it never passes the rating, and a machine standing on nothing still
+/// gets a scale.
+#[test]
+fn the_barrel_scale_comes_from_the_static_loads() {
     let r = *chassis().ratings();
-    assert_eq!(force_colour(0.0, &r), [70, 110, 170]);
-    assert_eq!(force_colour(0.5 * r.max_push_n, &r), [240, 210, 40]);
-    assert_eq!(force_colour(-r.max_pull_n, &r), [220, 30, 30]);
-    assert_eq!(force_colour(10.0 * r.max_push_n, &r), [220, 30, 30]);
-    // Pulling is measured against the smaller pull limit.
-    assert!(force_colour(-0.5 * r.max_push_n, &r)[1] < force_colour(0.5 * r.max_push_n, &r)[1]);
+    assert_eq!(force_scale_n(&[300.0, -3500.0, 1700.0], &r), 7000.0);
+    assert_eq!(force_scale_n(&[3501.0], &r), 8000.0);
+    assert_eq!(force_scale_n(&[0.0, f64::NAN], &r), 1000.0);
+    assert_eq!(force_scale_n(&[1e9], &r), r.max_push_n);
+    // The shipped chassis standing on the paper's slope carries about 3.5 kN in its heaviest
+    // cylinder, a twentieth of the 70 kN rating the scale used to be.
+    assert!(r.max_push_n >= 10.0 * force_scale_n(&[3500.0], &r) / 2.0);
+}
+
+/// The stability angle is bounded where the index is not: ±90° at ±∞, the index's sign kept.
+#[test]
+fn stability_angles_are_bounded() {
+    use series::stability_angle_deg as gamma;
+    assert_eq!(gamma(0.0), 0.0);
+    assert!((gamma(1.0) - 45.0).abs() < 1e-12);
+    assert!((gamma(-400.0) + 89.857).abs() < 1e-3);
+    assert_eq!(gamma(f64::INFINITY), 90.0);
+    assert_eq!(gamma(f64::NEG_INFINITY), -90.0);
+    for i in [-1e300, -3.0, -0.2, 0.18, 7.0, 1e300] {
+        assert!(
+            gamma(i).abs() <= 90.0 && gamma(i).signum() == i.signum(),
+            "{i}"
+        );
+    }
+}
+
+/// Front-frame series are blue or teal, rear-frame ones orange: told apart by hue, left from
+/// right by lightness.
+#[test]
+fn series_are_coloured_by_frame() {
+    let hue = |c: [u8; 3]| {
+        if c[2] > c[0] { "blue" } else { "orange" }
+    };
+    let c = |n: &str| series::colour(n).unwrap_or_else(|| panic!("{n} has a colour"));
+    for n in [
+        "load_w1_n",
+        "load_w4_n",
+        "cyl_front_left_force_n",
+        "cyl_bogie_right_force_n",
+    ] {
+        assert_eq!(hue(c(n)), "blue", "{n}");
+    }
+    for n in [
+        "load_w5_n",
+        "load_w6_n",
+        "cyl_rear_left_force_n",
+        "gamma_rear_deg",
+    ] {
+        assert_eq!(hue(c(n)), "orange", "{n}");
+    }
+    assert_eq!(hue(c("gamma_front_deg")), "blue");
+    assert_ne!(c("load_w5_n"), c("load_w6_n"));
+    assert_ne!(c("gamma_whole_deg"), c("gamma_polygon_min_deg"));
+    assert_eq!(series::colour("speed_m_s"), None);
+}
+
+/// The uphill arrow lies in the slope plane and rises; the tyre warning is not the tyre's colour.
+#[test]
+fn the_uphill_arrow_points_up_the_slope() {
+    for side in [Side::Left, Side::Right] {
+        let t = Terrain::plane(30.0, side, 0.8).expect("plane");
+        let (tail, v) = uphill_arrow(&t);
+        assert!(v.dot(&t.normal()).abs() < 1e-12);
+        assert!((v.z / v.norm() - 0.5).abs() < 1e-9, "rises at 30°: {v}");
+        let uphill_y = if side == Side::Left { 1.0 } else { -1.0 };
+        assert!(v.y * uphill_y > 0.0);
+        assert!((tail.coords.dot(&t.normal()) - 0.015).abs() < 1e-9);
+    }
+    assert_ne!(LIFTED_TYRE_COLOUR, shapes::TYRE_COLOUR);
 }
 
 /// The CM 1 m above a level ground, the force leaning 45°: it meets the ground 1 m aside.
