@@ -41,7 +41,7 @@ const MAIN_PLOTS: [(&str, &str); 3] = [
     ),
 ];
 
-const SCENE_VIEW: &str = "Machine on the slope (follows it; drag to orbit, double-click to reset)";
+const SCENE_VIEW: &str = "Machine on the slope (the camera follows it)";
 
 /// The stability angles' fixed range, °: tipping at 0, the static margin on the paper's slope
 /// about 10°.
