@@ -1,16 +1,19 @@
 //! The paper comparison (`chassis-sim report paper`): run the paper's cases
-//! (`scenarios/paper/`), plot them as the paper's figures and write a markdown report with the
-//! paper's numbers beside this model's.
+//! (`scenarios/paper/`), plot them as the paper's figures (`figures`: a PNG and an SVG each)
+//! and write a markdown report with the paper's numbers (`reference`) beside this model's
+//! (`tables`).
 
+mod discussion;
+mod figures;
+mod reference;
 mod tables;
 
 use crate::batch::{self, BatchError};
 use crate::check;
-use crate::plot::{self, Line, Panel, PlotError};
+use crate::plot::PlotError;
 use chassis_model::CylinderId;
-use plotters::prelude::SeriesLabelPosition;
 use sim::metrics::Summary;
-use sim::scenario::Scenario;
+use sim::scenario::{Manoeuvre, Scenario};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -46,12 +49,16 @@ const fn case(stem: &'static str, art: u32, v: u32, control: &'static str) -> Ca
     }
 }
 
-/// A finished case: its summary and the channels the plots need.
+/// A finished case: its summary, the channels the plots need and the scenario's times.
 #[derive(Debug)]
 struct CaseRun {
     case: Case,
     summary: Summary,
     series: BTreeMap<String, Vec<(f64, f64)>>,
+    /// When the waist starts to turn, s (a drive-turn manoeuvre's).
+    turn_start_s: Option<f64>,
+    /// The run's length, s.
+    duration_s: f64,
 }
 
 impl CaseRun {
@@ -85,6 +92,9 @@ pub enum PaperError {
     },
 }
 
+/// The plotted series' step, s: the logged series decimated to it.
+pub(crate) const PLOT_STEP_S: f64 = 0.05;
+
 /// The time-series channels read from each run.
 fn channels() -> Vec<String> {
     let mut c: Vec<String> = ["index_whole", "index_front", "index_rear", "speed_m_s"]
@@ -112,7 +122,7 @@ pub fn write_comparison(
         batch::run_one(file, s, &batch::run_dir(runs_dir, file))
     })?;
     let mut runs = Vec::new();
-    for (case, (file, _)) in CASES.iter().zip(&scenarios) {
+    for (case, (file, scenario)) in CASES.iter().zip(&scenarios) {
         let dir = batch::run_dir(runs_dir, file);
         // Read back as written, so the figures are those of the file.
         let summary: Summary = std::fs::read_to_string(dir.join(sim::record::SUMMARY_FILE))
@@ -124,13 +134,18 @@ pub fn write_comparison(
             case: *case,
             summary,
             series,
+            turn_start_s: match &scenario.manoeuvre {
+                Manoeuvre::DriveTurn(d) => Some(d.turn_start_s),
+                _ => None,
+            },
+            duration_s: scenario.manoeuvre.duration_s(&scenario.terrain),
         });
     }
     std::fs::create_dir_all(out).map_err(|source| PaperError::Write {
         path: out.to_path_buf(),
         source,
     })?;
-    let figures = draw_figures(&runs, out)?;
+    let figures = figures::draw_all(&runs, out)?;
     let text = tables::markdown(&runs, &figures);
     let path = out.join("README.md");
     std::fs::write(&path, text).map_err(|source| PaperError::Write {
@@ -144,7 +159,7 @@ fn read_series(
     path: &Path,
     channels: &[String],
 ) -> Result<BTreeMap<String, Vec<(f64, f64)>>, check::golden::GoldenError> {
-    let trace = check::golden::decimate(path, channels, 0.05)?;
+    let trace = check::golden::decimate(path, channels, PLOT_STEP_S)?;
     let mut out = BTreeMap::new();
     for (i, c) in channels.iter().enumerate() {
         let points = trace.rows.iter().map(|r| (r[0], r[i + 1])).collect();
@@ -164,142 +179,4 @@ fn find<'a>(runs: &'a [CaseRun], art: u32, v: u32, control: &str) -> Option<&'a 
 pub(crate) struct Figure {
     pub file: String,
     pub caption: String,
-}
-
-const INDEX_RANGE: (f64, f64) = (-0.6, 1.2);
-const TIME_RANGE: (f64, f64) = (0.0, 16.0);
-
-fn draw_figures(runs: &[CaseRun], out: &Path) -> Result<Vec<Figure>, PlotError> {
-    let mut figures = Vec::new();
-    // Figs 4 and 5: the whole machine's index over time, one line per speed.
-    for (art, speeds, fig) in [
-        (30, &[5, 6, 7, 8, 9][..], "fig4"),
-        (25, &[8, 9][..], "fig5"),
-    ] {
-        let lines = speeds
-            .iter()
-            .enumerate()
-            .filter_map(|(i, &v)| {
-                find(runs, art, v, "none").map(|r| Line {
-                    label: format!("{v} m/s"),
-                    colour: i,
-                    dashed: false,
-                    points: r.until_rollover("index_whole"),
-                })
-            })
-            .collect();
-        let file = format!("{fig}_index_{art}deg.png");
-        plot::draw(
-            &out.join(&file),
-            900,
-            420,
-            &[Panel {
-                title: format!(
-                    "Whole-machine index, {art}° articulation, open loop (paper Fig. {})",
-                    &fig[3..]
-                ),
-                y_label: "index i = tan γ".into(),
-                x_range: TIME_RANGE,
-                y_range: INDEX_RANGE,
-                lines,
-                zero_line: true,
-                legend: SeriesLabelPosition::LowerLeft,
-            }],
-        )?;
-        figures.push(Figure {
-            file,
-            caption: format!(
-                "Index over time at {art}° articulation for each speed, open loop; each line \
-                 ends at the rollover."
-            ),
-        });
-    }
-    // Figs 8 and 10: front and rear frame index, open loop / PID / fuzzy at 9 m/s.
-    for (art, fig) in [(25, "fig8"), (30, "fig10")] {
-        let mut panels = Vec::new();
-        for frame in ["front", "rear"] {
-            let lines = ["none", "pid", "fuzzy"]
-                .iter()
-                .enumerate()
-                .filter_map(|(i, &control)| {
-                    find(runs, art, 9, control).map(|r| Line {
-                        label: match control {
-                            "none" => "uncontrolled".to_owned(),
-                            c => c.to_uppercase().replace("FUZZY", "fuzzy"),
-                        },
-                        colour: i,
-                        dashed: false,
-                        points: r.until_rollover(&format!("index_{frame}")),
-                    })
-                })
-                .collect();
-            panels.push(Panel {
-                title: format!(
-                    "{frame} frame index, {art}° at 9 m/s (paper Fig. {})",
-                    &fig[3..]
-                ),
-                y_label: "index".into(),
-                x_range: TIME_RANGE,
-                y_range: INDEX_RANGE,
-                lines,
-                zero_line: true,
-                legend: SeriesLabelPosition::LowerLeft,
-            });
-        }
-        let file = format!("{fig}_frames_{art}deg.png");
-        plot::draw(&out.join(&file), 900, 380, &panels)?;
-        figures.push(Figure {
-            file,
-            caption: format!(
-                "Front and rear frame index at {art}° and 9 m/s, uncontrolled, PID and fuzzy; \
-                 each line ends at that run's rollover."
-            ),
-        });
-    }
-    // Figs 9 and 11: cylinder lengths under PID (solid) and fuzzy (dashed) control.
-    for (art, fig) in [(25, "fig9"), (30, "fig11")] {
-        let mut panels = Vec::new();
-        for control in ["pid", "fuzzy"] {
-            let Some(r) = find(runs, art, 9, control) else {
-                continue;
-            };
-            let lines = CylinderId::ALL
-                .iter()
-                .enumerate()
-                .map(|(i, id)| Line {
-                    label: id.name().replace('_', " "),
-                    colour: i,
-                    dashed: false,
-                    points: r
-                        .until_rollover(&format!("cyl_{}_length_m", id.name()))
-                        .into_iter()
-                        .map(|(t, l)| (t, l * 100.0))
-                        .collect(),
-                })
-                .collect();
-            panels.push(Panel {
-                title: format!(
-                    "Cylinder lengths, {art}° at 9 m/s, {} control (paper Fig. {})",
-                    if control == "pid" { "PID" } else { "fuzzy" },
-                    &fig[3..]
-                ),
-                y_label: "length, cm".into(),
-                x_range: TIME_RANGE,
-                y_range: (35.0, 70.0),
-                lines,
-                zero_line: false,
-                legend: SeriesLabelPosition::LowerLeft,
-            });
-        }
-        let file = format!("{fig}_cylinders_{art}deg.png");
-        plot::draw(&out.join(&file), 900, 380, &panels)?;
-        figures.push(Figure {
-            file,
-            caption: format!(
-                "The six cylinders' lengths at {art}° and 9 m/s under PID and fuzzy control, \
-                 up to the rollover."
-            ),
-        });
-    }
-    Ok(figures)
 }

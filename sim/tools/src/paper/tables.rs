@@ -1,6 +1,8 @@
 //! The paper comparison's markdown: the paper's numbers beside this model's, the figures, and
-//! what the differences mean.
+//! what the differences mean. Every measured value in the text is taken from the runs (or from
+//! the shipped chassis, for its statics and strokes) when the report is written.
 
+use super::reference;
 use super::{CaseRun, Figure, find};
 use chassis_model::steering::{SideSlope, TurnDirection, static_analysis};
 use chassis_model::{Chassis, CylinderId, Side};
@@ -18,7 +20,7 @@ fn rolled(r: &CaseRun) -> String {
 }
 
 /// Least and greatest length of any cylinder up to the rollover, cm.
-fn cylinder_range_cm(r: &CaseRun) -> Option<(f64, f64)> {
+pub(super) fn cylinder_range_cm(r: &CaseRun) -> Option<(f64, f64)> {
     let mut lo = f64::INFINITY;
     let mut hi = f64::NEG_INFINITY;
     for id in CylinderId::ALL {
@@ -30,8 +32,20 @@ fn cylinder_range_cm(r: &CaseRun) -> Option<(f64, f64)> {
     (lo <= hi).then_some((lo, hi))
 }
 
+/// One articulation angle of the shipped chassis' quasi-static analysis on the 30° slope.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct StaticRow {
+    pub articulation_deg: f64,
+    /// The paper's bound m·v²/r·h = m·g·l on level ground, m/s.
+    pub level_m_s: Option<f64>,
+    /// The same with the slope's gravity, least over the support polygon, m/s.
+    pub slope_m_s: Option<f64>,
+    /// The CM's turning radius, m.
+    pub cm_radius_m: Option<f64>,
+}
+
 /// The quasi-static speeds of the shipped chassis (`chassis-sim static`) at 25° and 30°.
-fn statics() -> Vec<(f64, Option<f64>, Option<f64>)> {
+fn statics() -> Vec<StaticRow> {
     let Ok(chassis) = Chassis::default_asset() else {
         return Vec::new();
     };
@@ -42,12 +56,11 @@ fn statics() -> Vec<(f64, Option<f64>, Option<f64>)> {
     };
     static_analysis(&chassis, &slope, TurnDirection::Uphill, &[25.0, 30.0])
         .into_iter()
-        .map(|r| {
-            (
-                r.articulation_deg,
-                r.v_level_paper_m_s,
-                r.v_slope_polygon_m_s,
-            )
+        .map(|r| StaticRow {
+            articulation_deg: r.articulation_deg,
+            level_m_s: r.v_level_paper_m_s,
+            slope_m_s: r.v_slope_polygon_m_s,
+            cm_radius_m: r.cm_radius_m,
         })
         .collect()
 }
@@ -78,7 +91,7 @@ pub(super) fn markdown(runs: &[CaseRun], figures: &[Figure]) -> String {
                 (30, 8) => "critical",
                 (30, _) => "rolls over",
                 (25, 8) => "stable",
-                _ => "rolls over, min index ≈ −0.2",
+                _ => "rolls over, min index ≈ −0.2 (Fig. 5's text)",
             };
             let _ = writeln!(
                 w,
@@ -90,7 +103,8 @@ pub(super) fn markdown(runs: &[CaseRun], figures: &[Figure]) -> String {
             );
         }
     }
-    for (art, paper_min) in [(25, "0.37"), (30, "0.21")] {
+    for art in [25, 30] {
+        let paper_min = reference::controlled_min_index(art).map_or("–", |r| r.said);
         for control in ["pid", "fuzzy"] {
             let Some(r) = find(runs, art, 9, control) else {
                 continue;
@@ -100,13 +114,8 @@ pub(super) fn markdown(runs: &[CaseRun], figures: &[Figure]) -> String {
                 .map_or_else(String::new, |d| format!(", {d:.1} s later than open loop"));
             let _ = writeln!(
                 w,
-                "| {art}°, 9 m/s, {} | stays upright, min index ≈ {paper_min}{} | {}{delay}; min index {} |",
+                "| {art}°, 9 m/s, {} | stays upright, min index {paper_min} | {}{delay}; min index {} |",
                 if control == "pid" { "PID" } else { "fuzzy" },
-                if control == "fuzzy" {
-                    ", 2-3 % above PID"
-                } else {
-                    ""
-                },
                 rolled(r),
                 f3(r.summary.min_index)
             );
@@ -121,19 +130,37 @@ pub(super) fn markdown(runs: &[CaseRun], figures: &[Figure]) -> String {
             Some(format!("{a}° {c}: {lo:.1}..{hi:.1}"))
         })
         .collect();
+    let paper_ranges: Vec<String> = [25, 30]
+        .iter()
+        .filter_map(|&a| {
+            let [inner, outer] = reference::cylinder_ranges_cm(a)?;
+            Some(format!("{a}°: {}, {}", inner.said, outer.said))
+        })
+        .collect();
     let _ = writeln!(
         w,
-        "| cylinder lengths under control, cm | 58.5..61.8 | {} (up to the rollover) |",
+        "| cylinder lengths under control, cm | {} | {} (up to the rollover) |",
+        paper_ranges.join("; "),
         ranges.join("; ")
     );
     let statics = statics();
     let level: Vec<String> = statics
         .iter()
-        .filter_map(|(a, l, _)| Some(format!("{l:.2} m/s at {a:.0}°", l = (*l)?)))
+        .filter_map(|r| {
+            Some(format!(
+                "{:.2} m/s at {:.0}°",
+                r.level_m_s?, r.articulation_deg
+            ))
+        })
         .collect();
     let slope: Vec<String> = statics
         .iter()
-        .filter_map(|(a, _, s)| Some(format!("{s:.2} m/s at {a:.0}°", s = (*s)?)))
+        .filter_map(|r| {
+            Some(format!(
+                "{:.2} m/s at {:.0}°",
+                r.slope_m_s?, r.articulation_deg
+            ))
+        })
         .collect();
     let _ = writeln!(
         w,
@@ -142,43 +169,22 @@ pub(super) fn markdown(runs: &[CaseRun], figures: &[Figure]) -> String {
         level.join(", "),
         slope.join(", ")
     );
-    let _ = writeln!(w, "## Figures\n");
+    let _ = writeln!(
+        w,
+        "## Figures\n\nEach figure is written twice, as the PNG shown here and as an SVG beside \
+         it (the same name, `.svg`: scalable, for print).\n"
+    );
     for f in figures {
-        let _ = writeln!(w, "![{}]({})\n\n{}\n", f.file, f.file, f.caption);
+        let svg = crate::plot::svg_beside(std::path::Path::new(&f.file));
+        let _ = writeln!(
+            w,
+            "![{}]({})\n\n{} ([SVG]({}))\n",
+            f.file,
+            f.file,
+            f.caption,
+            svg.display()
+        );
     }
-    w.push_str(DISCUSSION);
+    w.push_str(&super::discussion::discussion(runs, &statics));
     m
 }
-
-const DISCUSSION: &str = "\
-## Where and why they differ
-
-- **Every open-loop case rolls over here, even 5 m/s at 30°**; the paper's machine survives up
-  to 7 m/s at 30° and 8 m/s at 25°. The difference is already in the statics, before any
-  dynamics: this chassis' quasi-static bound on the 30° slope is under 3 m/s (table above, and
-  `chassis-sim static`), and even on level ground its bound (about 4.3..4.9 m/s) is well below
-  the paper's own 8.3 m/s. The paper does not give the wheelbase, the CM heights, the mass split
-  or the turning radius its 8.3 m/s implies; with the assumed values of the chassis file the
-  turn at 25..30° articulation is much tighter (r ≈ 2.8..3.4 m at the CM) than one that gives
-  8.3 m/s. The ordering agrees: a higher speed or a larger articulation rolls over sooner.
-- **Control delays the rollover, it does not prevent it.** PID and fuzzy levelling keep the
-  machine up some seconds longer than open loop at 9 m/s (table above), but a 9 m/s turn is
-  more than three times this model's critical speed, beyond what levelling the frames by a few
-  degrees can recover. The paper's positive minimum indices (0.37, 0.21) describe a machine
-  within its stability margin; the comparison of PID against fuzzy (2-3 %) is not meaningful
-  here while both roll over.
-- **The minimum indices** are taken up to the rollover (past it the index of a machine on its
-  side describes nothing). The paper's −0.2 at 25° and 9 m/s, a case that rolls over in both
-  models, compares with ours in the table above. Values far below −1 (a frame's index) come
-  from the last logged steps as the machine goes over, where tan γ runs off as γ passes 90°;
-  the plots clip them.
-- **Cylinder lengths** under control span a much wider range than the paper's 58.5..61.8 cm,
-  the same in all four controlled runs: within the first two seconds the controllers drive
-  the cylinders to their stroke ends (chassis file: rear 50.4..65.4 cm, front 53.6..65.6 cm,
-  bogie 57.4..62.5 cm) and hold them there until the turn (the flat stretches of Figs 9 and
-  11), levelling the frames on the slope as far as the legs allow; in the turn they have no
-  travel left in the direction that would help. The paper's range depends on its
-  mounting points and its controller's authority, neither given; ours are assumed.
-- The paper's time profile (when the turn starts, how fast the waist turns) is not given; ours
-  is written in each scenario file.
-";
