@@ -55,8 +55,12 @@ struct CaseRun {
     case: Case,
     summary: Summary,
     series: BTreeMap<String, Vec<(f64, f64)>>,
-    /// When the waist starts to turn, s (a drive-turn manoeuvre's).
+    /// When the waist starts to turn, s, and how fast it turns, °/s (a drive-turn
+    /// manoeuvre's).
     turn_start_s: Option<f64>,
+    articulation_rate_deg_s: Option<f64>,
+    /// The terrain's slope, °.
+    slope_deg: f64,
     /// The run's length, s.
     duration_s: f64,
 }
@@ -138,6 +142,11 @@ pub fn write_comparison(
                 Manoeuvre::DriveTurn(d) => Some(d.turn_start_s),
                 _ => None,
             },
+            articulation_rate_deg_s: match &scenario.manoeuvre {
+                Manoeuvre::DriveTurn(d) => Some(d.articulation_rate_deg_s),
+                _ => None,
+            },
+            slope_deg: scenario.terrain.slope_deg(),
             duration_s: scenario.manoeuvre.duration_s(&scenario.terrain),
         });
     }
