@@ -16,7 +16,7 @@
 #   4. checks that every task and the merge ended COMPLETED with exit 0 (accounting is off, so
 #      from `scontrol show job`, which keeps finished jobs for MinJobAge);
 #   5. runs the same sweep in one process (`chassis-sim sweep SWEEP --out DIR`) and compares
-#      results.csv (and sweep.json, summary.md, map.png) with the merged ones using cmp;
+#      results.csv (and sweep.json, summary.md, map.png, map.svg) with the merged ones using cmp;
 #   6. stops the daemons it started, whatever happened (the installed packages stay).
 #
 # Prints `verdict: identical ...` and exits 0 when the files are the same, 1 when they differ
@@ -350,7 +350,7 @@ say "local sweep done in $(seconds_since "$t") s"
 [[ -f $LOCAL/results.csv && -f $OUT/merged/results.csv ]] || fail 1 "a results.csv is missing"
 same=()
 differ=()
-for f in results.csv sweep.json summary.md map.png; do
+for f in results.csv sweep.json summary.md map.png map.svg; do
     [[ -e $LOCAL/$f || -e $OUT/merged/$f ]] || continue
     if cmp -s "$LOCAL/$f" "$OUT/merged/$f"; then
         same+=("$f")

@@ -59,7 +59,13 @@ fn read(path: &Path) -> Vec<u8> {
     std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
-const MERGED_FILES: [&str; 4] = ["sweep.json", "results.csv", "summary.md", "map.png"];
+const MERGED_FILES: [&str; 5] = [
+    "sweep.json",
+    "results.csv",
+    "summary.md",
+    "map.png",
+    "map.svg",
+];
 
 #[test]
 fn sharded_runs_merged_equal_the_unsharded_run_and_failing_cases_do_not_stop_the_others() {

@@ -23,7 +23,7 @@ pub struct MergeOutcome {
 }
 
 /// Combine the output folders of shards (or of any runs of the same sweep) into `out`: the same
-/// `sweep.json`, case records, `results.csv`, `summary.md` and `map.png` one run would write.
+/// `sweep.json`, case records, `results.csv`, `summary.md`, `map.png` and `map.svg` one run would write.
 pub fn merge(
     inputs: &[PathBuf],
     out: &Path,

@@ -9,7 +9,8 @@
 //! results.csv     one row per finished case, in case order, rewritten atomically after each
 //!                 (in a sweep of many thousand cases, as often as costs a tenth of the time)
 //! summary.md      counts, the figure over the map's axes, the critical boundary, failures
-//! map.png         the heat map of the figure with the critical contour and rollovers marked
+//! map.png, .svg   the stability map: each cell coloured by its outcome (rolled over: time to
+//!                 the rollover; upright: the figure), the boundary between them, the contour
 //! runs/NNNNNN/    a case's run while it runs (kept with --keep-runs)
 //! ```
 //!

@@ -383,7 +383,7 @@ pub(crate) fn crossing(xs: &[f64], row: &[Cell], level: f64) -> Option<f64> {
     None
 }
 
-/// Write `results.csv`, `summary.md` and `map.png` from the records.
+/// Write `results.csv`, `summary.md`, `map.png` and `map.svg` from the records.
 pub fn write_outputs(
     dir: &Path,
     sweep: &Sweep,
@@ -411,6 +411,7 @@ pub fn write_outputs(
     );
     files.push(write(SUMMARY_FILE, md.as_bytes())?);
     if drawn {
+        files.push(map_path.with_extension("svg"));
         files.push(map_path);
     }
     Ok((files, note))
