@@ -367,7 +367,10 @@ fn bad_input_missing_files() {
     let text = format!("chassis = \"no_such_chassis.toml\"\n{MINIMAL}");
     error_text(
         load_str(&text, &[]),
-        &["chassis: no such file: /tmp/base/no_such_chassis.toml"],
+        &[
+            "chassis: no such file: /tmp/base/no_such_chassis.toml",
+            "resolved against the file's folder",
+        ],
     );
     let hf = format!(
         "{MINIMAL}[terrain]\ntype = \"heightfield\"\nsize_m = [1.0, 1.0]\ncells = [2, 2]\nsource = {{ file = \"h.csv\" }}\n"

@@ -103,7 +103,14 @@ impl Checks {
         if path.is_dir() {
             self.fail(key, format!("{} is a folder, not a file", path.display()));
         } else if !path.is_file() {
-            self.fail(key, format!("no such file: {}", path.display()));
+            self.fail(
+                key,
+                format!(
+                    "no such file: {} (a relative path in a scenario file is resolved against \
+                     the file's folder, one given with --set against the current folder)",
+                    path.display()
+                ),
+            );
         }
     }
 
