@@ -52,7 +52,7 @@ pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
          scenarios are built into the binary"
     );
     if shipped && !args.shipped {
-        eprintln!("checking the shipped scenarios: no such path here");
+        eprintln!("no such path here: checking the shipped scenarios of that name");
     }
     let files = batch::discover(&paths)?;
     let scenarios = batch::load_all(&files)?;
