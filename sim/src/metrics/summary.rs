@@ -170,12 +170,14 @@ impl Default for Summary {
     }
 }
 
-/// Keep the first occurrence of the least finite value.
-fn track_min(value: f64, time_s: f64, min: &mut Option<f64>, at: &mut Option<f64>) {
-    if value.is_finite() && min.is_none_or(|m| value < m) {
+/// Keep the first occurrence of the least finite value; true when `value` is the new one.
+fn track_min(value: f64, time_s: f64, min: &mut Option<f64>, at: &mut Option<f64>) -> bool {
+    let smaller = value.is_finite() && min.is_none_or(|m| value < m);
+    if smaller {
         *min = Some(value);
         *at = Some(time_s);
     }
+    smaller
 }
 
 /// Keep the largest finite value; true when `value` is the new one.
@@ -256,33 +258,33 @@ impl Summary {
         if !self.rollover {
             let minima = [
                 (
-                    Some(&m.index_whole),
+                    &m.index_whole,
                     &mut self.min_index,
                     &mut self.min_index_time_s,
                 ),
                 (
-                    Some(&m.index_front),
+                    &m.index_front,
                     &mut self.min_index_front,
                     &mut self.min_index_front_time_s,
                 ),
                 (
-                    Some(&m.index_rear),
+                    &m.index_rear,
                     &mut self.min_index_rear,
                     &mut self.min_index_rear_time_s,
                 ),
-                (
-                    m.polygon.as_ref().map(|p| &p.edge),
-                    &mut self.min_index_polygon,
-                    &mut self.min_index_polygon_time_s,
-                ),
             ];
             for (edge, min, at) in minima {
-                if let Some(e) = edge.filter(|e| e.measures_tipping()) {
-                    track_min(e.index, t, min, at);
+                if edge.measures_tipping() {
+                    track_min(edge.index, t, min, at);
                 }
             }
-            if let Some(p) = &m.polygon
-                && self.min_index_polygon_time_s == Some(t)
+            if let Some(p) = m.polygon.as_ref().filter(|p| p.edge.measures_tipping())
+                && track_min(
+                    p.edge.index,
+                    t,
+                    &mut self.min_index_polygon,
+                    &mut self.min_index_polygon_time_s,
+                )
             {
                 self.min_index_polygon_edge = Some(format!("{}-{}", p.from.number, p.to.number));
             }

@@ -66,9 +66,14 @@ pub fn sweep_names() -> Vec<&'static str> {
 /// The folder the shipped tree is written to (written when missing or changed): it holds
 /// `scenarios/` and `assets/` as in the repository.
 pub fn root() -> Result<PathBuf, ShippedError> {
+    // Checked (every file read back) once per process, however many names are looked up.
+    static CHECKED: std::sync::OnceLock<()> = std::sync::OnceLock::new();
     let dir = root_path();
-    if !matches(dir) {
-        write_tree(dir.parent().unwrap_or(dir), dir)?;
+    if CHECKED.get().is_none() {
+        if !matches(dir) {
+            write_tree(dir.parent().unwrap_or(dir), dir)?;
+        }
+        let _ = CHECKED.set(());
     }
     Ok(dir.to_path_buf())
 }

@@ -95,15 +95,7 @@ impl Recording {
     /// The layout's entities (`viewport`, `container/<id>`, `view/<id>`, `view/<id>/<property>`,
     /// …), without the leading `/`.
     pub fn layout_entities(&self) -> BTreeSet<String> {
-        self.layout
-            .iter()
-            .map(|c| {
-                c.entity_path()
-                    .to_string()
-                    .trim_start_matches('/')
-                    .to_string()
-            })
-            .collect()
+        entity_names(&self.layout)
     }
 
     /// Texts of one component of a layout entity (a view's name or origin), per row.
@@ -129,15 +121,7 @@ impl Recording {
 
     /// Every entity with data, without the leading `/`.
     pub fn entities(&self) -> BTreeSet<String> {
-        self.chunks
-            .iter()
-            .map(|c| {
-                c.entity_path()
-                    .to_string()
-                    .trim_start_matches('/')
-                    .to_string()
-            })
-            .collect()
+        entity_names(&self.chunks)
     }
 
     /// Static rows of an entity.
@@ -340,6 +324,19 @@ impl Recording {
         rows.sort();
         rows
     }
+}
+
+/// The entities of `chunks`, without the leading `/`.
+fn entity_names(chunks: &[Chunk]) -> BTreeSet<String> {
+    chunks
+        .iter()
+        .map(|c| {
+            c.entity_path()
+                .to_string()
+                .trim_start_matches('/')
+                .to_string()
+        })
+        .collect()
 }
 
 fn in_store<'a>(chunks: &'a [Chunk], entity: &str) -> impl Iterator<Item = &'a Chunk> {
