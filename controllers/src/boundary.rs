@@ -66,6 +66,17 @@ pub struct Observation {
     pub index_whole: f64,
     pub index_front: f64,
     pub index_rear: f64,
+    /// The support polygon's weakest edge on each side, as the bounded angle γ = atan2(d, h)
+    /// (rad, in (−π, π]; the paper's index is tan γ): over the edges of the polygon of all six
+    /// tyres' contact points whose outward normal points down the slope, and over those pointing
+    /// up it, under the weight and the inertial force of the whole machine. Positive: the force
+    /// line through the CM falls inside that edge. `π` when no edge faces that side.
+    pub edge_gamma_downhill_rad: f64,
+    pub edge_gamma_uphill_rad: f64,
+    /// Curvature of the path the articulation steers (1/m, positive turning left): the mean of
+    /// the front and rear axles' path curvatures for the measured articulation, from the
+    /// machine's steering geometry; 0 running straight.
+    pub turn_curvature_1_m: f64,
     /// Per cylinder, in [`CylinderId`] order.
     pub cylinder_length_m: [f64; NUM_CYLINDERS],
     pub cylinder_rate_m_s: [f64; NUM_CYLINDERS],

@@ -8,7 +8,9 @@
 //! Nothing from the physics engine or the viewer crosses this boundary.
 //!
 //! Scenarios choose a controller with [`ControllerConfig`] (`[controller] type = "none" |
-//! "pid" | "fuzzy" | "fmu"`); library users can pass any type implementing [`Controller`]
+//! "pid" | "fuzzy" | "anti_rollover" | "fmu"`): `pid` and `fuzzy` are single loops as the paper
+//! describes them, [`anti_rollover`] the structure of levelling, the weakest edges, turn
+//! anticipation and speed limiting around either law; library users can pass any type implementing [`Controller`]
 //! (`sim/examples/roll_levelling` is one). [`fmu`] runs a co-simulation FMU (FMI 2.0 or 3.0),
 //! exported from Simulink, a Modelica tool or Python, as the controller.
 //!
@@ -70,6 +72,7 @@
 //! assert!(u[0].abs() < 1e-12); // symmetric rules, zero error: no action
 //! ```
 
+pub mod anti_rollover;
 pub mod boundary;
 mod config;
 mod error;
@@ -80,6 +83,7 @@ mod none;
 pub mod pid;
 mod signal;
 
+pub use anti_rollover::{AntiRolloverConfig, AntiRolloverController};
 pub use boundary::{
     Command, CylinderCommand, CylinderId, FrameState, LegKind, NUM_CYLINDERS, Observation, Side,
     WHEEL_NAMES,

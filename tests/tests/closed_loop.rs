@@ -116,3 +116,47 @@ fn at_4_m_s_control_raises_the_minimum_index() {
         assert_cylinders_within_limits(&closed);
     }
 }
+
+/// The anti-rollover structure on the paper's turn read in km/h (9 km/h = 2.5 m/s, 30° toward
+/// the uphill side): while the machine drives straight its levelling leaves every rear and front
+/// cylinder the 3 cm reserve at both stroke ends, and moves no bogie (following its front leg)
+/// more than the valve's lag past where it started toward its nearer end; the summary's reserve
+/// is the time series' least; the machine stays upright within its cylinders' limits.
+#[test]
+fn the_structure_keeps_its_stroke_reserve_while_driving_straight() {
+    let sets = ["manoeuvre.speed_m_s=2.5", "controller.type=anti_rollover"].map(String::from);
+    let r = run(
+        "drive_turn_30deg_9ms.toml",
+        &sets,
+        "chassis_closed_loop_structure",
+    );
+    assert!(!r.summary.rollover, "rolled over");
+    assert_cylinders_within_limits(&r);
+    let chassis = Chassis::default_asset().expect("shipped chassis");
+    let series = chassis_tests::timeseries(&r.dir);
+    let time = chassis_tests::column(&series, "time_s");
+    let reserve = controllers::anti_rollover::LevellingConfig::default().reserve_m;
+    let mut least = f64::INFINITY;
+    for id in CylinderId::ALL {
+        let (lo, hi) = chassis.mechanism(id.kind).stroke_limits();
+        let length = chassis_tests::column(&series, &format!("cyl_{}_length_m", id.name()));
+        let room = |l: f64| (l - lo).min(hi - l);
+        let start = room(series.rows[0][length]);
+        for row in series.rows.iter().filter(|row| row[time] < 8.0) {
+            let left = room(row[length]);
+            least = least.min(left);
+            let floor = match id.kind {
+                chassis_model::LegKind::Bogie => reserve.min(start) - 0.004,
+                _ => reserve - 0.001,
+            };
+            assert!(
+                left > floor,
+                "{} at {} s: {left} m left, less than {floor} m",
+                id.name(),
+                row[time]
+            );
+        }
+    }
+    let summary = r.summary.min_stroke_reserve_m.expect("a reserve");
+    assert!((summary - least).abs() < 1e-12, "{summary} vs {least}");
+}

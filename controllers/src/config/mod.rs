@@ -1,6 +1,7 @@
 //! Choosing a controller in a scenario: `[controller] type = "none" | "pid" | "fuzzy" | "fmu"`.
 
 use crate::Controller;
+use crate::anti_rollover::{AntiRolloverConfig, AntiRolloverController, Law};
 use crate::error::{ControllerError, Problem};
 use crate::fmu::{FmuConfig, FmuController};
 use crate::fuzzy::Fis;
@@ -22,6 +23,9 @@ pub enum ControllerConfig {
     Fuzzy(FuzzyConfig),
     /// A co-simulation FMU ([`crate::fmu`]).
     Fmu(FmuConfig),
+    /// The anti-rollover structure ([`crate::anti_rollover`]): levelling, the weakest edges,
+    /// turn anticipation and speed limiting, with a PID or fuzzy law.
+    AntiRollover(AntiRolloverConfig),
 }
 
 impl Default for ControllerConfig {
@@ -43,6 +47,7 @@ impl ControllerConfig {
             ControllerConfig::Pid(c) => pid_problems(c, prefix),
             ControllerConfig::Fuzzy(c) => c.problems(prefix),
             ControllerConfig::Fmu(c) => c.problems(prefix),
+            ControllerConfig::AntiRollover(c) => c.problems(prefix),
         }
     }
 
@@ -61,6 +66,13 @@ impl ControllerConfig {
                 Box::new(FuzzyController::new(c.clone(), fis)?)
             }
             ControllerConfig::Fmu(c) => Box::new(FmuController::open(c, base_dir)?),
+            ControllerConfig::AntiRollover(c) => {
+                let fis = match c.law {
+                    Law::Fuzzy => Some(Fis::load(base_dir.join(&c.fuzzy.rule_base))?),
+                    Law::Pid => None,
+                };
+                Box::new(AntiRolloverController::new(c.clone(), fis)?)
+            }
         })
     }
 }

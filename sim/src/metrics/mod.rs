@@ -284,6 +284,42 @@ fn loaded_polygon(
     })
 }
 
+/// The weakest edge on each side of the machine, as the angles γ (rad) the controller sees
+/// ([`controllers::Observation::edge_gamma_downhill_rad`]): the polygon of all six tyres'
+/// contact points, loaded or not, so the signal does not jump as a tyre's load crosses the
+/// lift-off threshold, under the whole machine's weight and inertial force. An edge faces down
+/// the slope when its outward normal in the ground plane points to the downhill side of the
+/// rear frame. `(downhill, uphill)`; `π` for a side no edge faces.
+pub fn side_edges_rad(s: &Sample) -> (f64, f64) {
+    let points = s.tyres.map(|t| t.contact_m);
+    let n = &s.ground_normal;
+    let flat = |v: Vector3<f64>| v - n * n.dot(&v);
+    let lateral = s.rear_frame.world_from_frame * Vector3::y();
+    let downhill = flat(lateral) * s.downhill.sign();
+    let hull = stability::support_polygon(&points, n);
+    let force =
+        stability::effective_force(s.whole.mass_kg, &s.gravity_m_s2, &s.whole.cm_accel_m_s2);
+    let inside = centroid(&hull.iter().map(|&i| points[i]).collect::<Vec<_>>());
+    let mut out = (std::f64::consts::PI, std::f64::consts::PI);
+    if hull.len() < 3 {
+        return out;
+    }
+    for (a, b, e) in stability::polygon_stability(&points, &hull, &s.whole.cm_m, &force) {
+        let along = flat(points[b] - points[a]);
+        let mut outward = n.cross(&along);
+        if outward.dot(&(points[a] - inside)) < 0.0 {
+            outward = -outward;
+        }
+        let side = if outward.dot(&downhill) >= 0.0 {
+            &mut out.0
+        } else {
+            &mut out.1
+        };
+        *side = side.min(e.angle_rad);
+    }
+    out
+}
+
 /// A polygon narrower than this across its longest diagonal has collapsed to a line: the three
 /// downhill contacts of a machine tipping on its side are never exactly collinear, and the
 /// "inside" of a sliver's edges says nothing about which way the machine falls.

@@ -92,6 +92,20 @@ pub struct Summary {
     pub max_cylinder_force_cylinder: Option<String>,
     /// Largest |articulation| (the waist's steering angle) before any rollover, degrees.
     pub max_abs_articulation_deg: Option<f64>,
+    /// The range of every cylinder's length before any rollover, m.
+    #[serde(default)]
+    pub min_cylinder_length_m: Option<f64>,
+    #[serde(default)]
+    pub max_cylinder_length_m: Option<f64>,
+    /// The least stroke any cylinder had left to its nearer end while driving steadily: before
+    /// a drive_turn's turn starts (the whole run, before any rollover, for other manoeuvres), m.
+    #[serde(default)]
+    pub min_stroke_reserve_m: Option<f64>,
+    /// A drive_turn's largest shortfall of the speed below the manoeuvre's own speed from the
+    /// turn's start until any rollover, m/s: what a speed limit gave up (with the drive's own
+    /// lag at the turn). `None` for other manoeuvres.
+    #[serde(default)]
+    pub speed_given_up_m_s: Option<f64>,
     pub saturation_counts: SaturationCounts,
     /// Logged steps observed.
     pub steps: u64,
@@ -138,6 +152,10 @@ macro_rules! with_numeric_figures {
             rollover_time_s,
             max_cylinder_force_n,
             max_abs_articulation_deg,
+            min_cylinder_length_m,
+            max_cylinder_length_m,
+            min_stroke_reserve_m,
+            speed_given_up_m_s,
             wheel_unloaded_fraction,
             tilt_liftoff_deg,
             tilt_tip_deg,
@@ -224,6 +242,10 @@ impl Summary {
             max_cylinder_force_n: None,
             max_cylinder_force_cylinder: None,
             max_abs_articulation_deg: None,
+            min_cylinder_length_m: None,
+            max_cylinder_length_m: None,
+            min_stroke_reserve_m: None,
+            speed_given_up_m_s: None,
             saturation_counts: SaturationCounts::default(),
             steps: 0,
             wheel_unloaded_fraction: None,
@@ -332,6 +354,33 @@ impl Summary {
             .iter()
             .map(|&n| n as f64 / steps)
             .collect();
+    }
+
+    /// Take the actuators of one logged step: every cylinder's length and stroke limits, whether
+    /// the machine is driving steadily (before the turn), and the speed's shortfall below the
+    /// manoeuvre's speed where it counts. Nothing is taken after a rollover.
+    pub fn observe_actuators(
+        &mut self,
+        lengths_m: &[f64; 6],
+        strokes_m: &[(f64, f64); 6],
+        steady: bool,
+        speed_shortfall_m_s: Option<f64>,
+    ) {
+        if self.rollover {
+            return;
+        }
+        for (&l, &(lo, hi)) in lengths_m.iter().zip(strokes_m) {
+            self.min_cylinder_length_m = Some(self.min_cylinder_length_m.map_or(l, |m| m.min(l)));
+            self.max_cylinder_length_m = Some(self.max_cylinder_length_m.map_or(l, |m| m.max(l)));
+            if steady {
+                let r = (l - lo).min(hi - l);
+                self.min_stroke_reserve_m = Some(self.min_stroke_reserve_m.map_or(r, |m| m.min(r)));
+            }
+        }
+        if let Some(short) = speed_shortfall_m_s {
+            let short = short.max(0.0);
+            self.speed_given_up_m_s = Some(self.speed_given_up_m_s.map_or(short, |m| m.max(short)));
+        }
     }
 
     /// Every time in the summary rounded to the decimals of the log period `period_s`.

@@ -42,6 +42,7 @@ pub(super) fn tick(
     let time_s = t + m.clock.dt;
     let sample = sense::take(&s.world, time_s);
     let outcome = s.metrics.step(&m.metrics, &sample);
+    observe_actuators(m, s, &sample, time_s);
     let targets = s.targets;
     let mut extra = vec![
         targets.speed_m_s,
@@ -68,6 +69,24 @@ pub(super) fn tick(
         .rollover()
         .is_some_and(|r| time_s >= r.time_s + m.scenario.rollover.grace_s - 1e-9);
     Ok(if rolled { Flow::Break(()) } else { detected })
+}
+
+/// The summary's actuator figures: cylinder lengths and reserve, the speed given up.
+fn observe_actuators(m: &Model<'_>, s: &mut State<'_>, sample: &crate::metrics::Sample, t: f64) {
+    let strokes =
+        chassis_model::CylinderId::ALL.map(|id| s.world.chassis.mechanism(id.kind).stroke_limits());
+    let lengths = sample.cylinders.map(|c| c.length_m);
+    let turn_start = match &m.scenario.manoeuvre {
+        crate::scenario::Manoeuvre::DriveTurn(d) => Some(d.turn_start_s),
+        _ => None,
+    };
+    let steady = turn_start.is_none_or(|start| t < start);
+    let shortfall = turn_start
+        .filter(|&start| t >= start)
+        .map(|_| m.scenario.target_speed_m_s(t) - sample.speed_m_s);
+    s.metrics
+        .summary_mut()
+        .observe_actuators(&lengths, &strokes, steady, shortfall);
 }
 
 /// Column names for controller signals: letters, digits and `_` only.

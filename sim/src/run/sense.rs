@@ -4,6 +4,7 @@
 use super::world::World;
 use crate::metrics::{CylinderSample, FrameSample, GroupSample, Metrics, Sample, TyreSample};
 use crate::vehicle::sense;
+use chassis_model::steering::{self, AxleDistances};
 use chassis_model::{BodyId, CylinderId, Tyre};
 use controllers::{FrameState, Observation};
 use nalgebra::{Point3, Vector3};
@@ -74,6 +75,7 @@ fn frame_state(m: &crate::metrics::Attitude, f: &FrameSample) -> FrameState {
 /// What the controller sees: what a real machine could measure.
 pub fn observation(w: &World<'_>, s: &Sample, m: &Metrics, control_period_s: f64) -> Observation {
     let strokes = CylinderId::ALL.map(|id| w.chassis.mechanism(id.kind).stroke_limits());
+    let (edge_gamma_downhill_rad, edge_gamma_uphill_rad) = crate::metrics::side_edges_rad(s);
     Observation {
         time_s: s.time_s,
         dt_s: control_period_s,
@@ -84,6 +86,9 @@ pub fn observation(w: &World<'_>, s: &Sample, m: &Metrics, control_period_s: f64
         index_whole: m.index_whole.index,
         index_front: m.index_front.index,
         index_rear: m.index_rear.index,
+        edge_gamma_downhill_rad,
+        edge_gamma_uphill_rad,
+        turn_curvature_1_m: turn_curvature_1_m(&w.axles, s.articulation_rad),
         cylinder_length_m: s.cylinders.map(|c| c.length_m),
         cylinder_rate_m_s: s.cylinders.map(|c| c.rate_m_s),
         leg_swing_rad: w.joints.swing_rad,
@@ -93,4 +98,15 @@ pub fn observation(w: &World<'_>, s: &Sample, m: &Metrics, control_period_s: f64
         uphill_side: w.terrain.uphill_side(),
         wheel_load_n: Some(m.load_n),
     }
+}
+
+/// The mean of the front and rear axles' path curvatures at `articulation_rad` (1/m, positive
+/// turning left; [`chassis_model::steering`]).
+pub fn turn_curvature_1_m(axles: &AxleDistances, articulation_rad: f64) -> f64 {
+    if articulation_rad.abs() < 1e-9 {
+        return 0.0;
+    }
+    let (f, r) = (axles.front_m, axles.rear_m);
+    0.5 * (1.0 / steering::front_turn_radius(f, r, articulation_rad)
+        + 1.0 / steering::rear_turn_radius(f, r, articulation_rad))
 }

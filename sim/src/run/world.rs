@@ -38,6 +38,8 @@ pub struct World<'a> {
     pub(super) accel_filter_hz: f64,
     /// Each wheel's brake, in tyre order.
     pub(super) brakes: [Brake; 6],
+    /// The steering geometry at the assembly pose, for the path curvature the controller sees.
+    pub axles: chassis_model::steering::AxleDistances,
 }
 
 impl<'a> World<'a> {
@@ -81,6 +83,7 @@ impl<'a> World<'a> {
         }
         let groups = groups(&physics, &vehicle);
         let joints = sense::measured_pose(&physics, &vehicle);
+        let axles = chassis_model::steering::AxleDistances::of(chassis, &Pose::nominal(chassis));
         Ok(Self {
             chassis,
             terrain,
@@ -93,6 +96,7 @@ impl<'a> World<'a> {
             cm_accel: [Vector3::zeros(); 3],
             accel_filter_hz: scenario.rollover.accel_filter_hz,
             brakes: [Brake::Holding(0.0); 6],
+            axles,
         })
     }
 

@@ -318,6 +318,7 @@ pub const FILE_KEYS: &[&str] = &[
     "chassis",
     "terrain.source.file",
     "controller.rule_base",
+    "controller.fuzzy.rule_base",
     "controller.fmu",
     "expect.golden.file",
 ];

@@ -221,6 +221,14 @@ impl Scenario {
                 Err(m) => problems.push(Problem::new("controller.rule_base", m)),
             }
         }
+        if let ControllerConfig::AntiRollover(a) = &mut self.controller
+            && !a.fuzzy.rule_base.as_os_str().is_empty()
+        {
+            match layering::resolve_path(&a.fuzzy.rule_base, base_dir) {
+                Ok(p) => a.fuzzy.rule_base = p,
+                Err(m) => problems.push(Problem::new("controller.fuzzy.rule_base", m)),
+            }
+        }
         if let ControllerConfig::Fmu(f) = &mut self.controller {
             match layering::resolve_path(&f.fmu, base_dir) {
                 Ok(p) => f.fmu = p,

@@ -160,6 +160,12 @@ pub(crate) fn validate(s: &Scenario, limits: &Limits) -> Result<(), Vec<Problem>
     {
         c.file("controller.rule_base", &f.rule_base);
     }
+    if let super::ControllerConfig::AntiRollover(a) = &s.controller
+        && a.law == controllers::anti_rollover::Law::Fuzzy
+        && a.fuzzy.rule_base.is_absolute()
+    {
+        c.file("controller.fuzzy.rule_base", &a.fuzzy.rule_base);
+    }
     let dt = s.timing.dt_s;
     c.range("timing.dt_s", dt, 1e-5, 0.01);
     if !(1..=64).contains(&s.timing.solver_iterations) {

@@ -50,6 +50,11 @@ pub fn fingerprint(sweep: &Sweep, cases: &[Case]) -> Result<String, SweepRunErro
             if let sim::scenario::ControllerConfig::Fuzzy(f) = &s.controller {
                 files.insert(f.rule_base.clone());
             }
+            if let sim::scenario::ControllerConfig::AntiRollover(a) = &s.controller
+                && !a.fuzzy.rule_base.as_os_str().is_empty()
+            {
+                files.insert(a.fuzzy.rule_base.clone());
+            }
             if let sim::scenario::ControllerConfig::Fmu(f) = &s.controller {
                 files.insert(f.fmu.clone());
             }

@@ -1,0 +1,437 @@
+//! The anti-rollover control structure (`[controller] type = "anti_rollover"`): four parts an
+//! engineer of a levelling machine recognises, with the feedback law in the middle chosen as a
+//! PID or a fuzzy rule base.
+//!
+//! Every part speaks the same unit: a differential length offset (m) on the rear and front
+//! cylinder pairs about their lengths at the first tick, positive raising the downhill side
+//! (the downhill cylinder of a pair extends by the offset, the uphill one retracts by it). The
+//! bogies follow their front legs ([`Command::level_bogies`]). Per pair:
+//!
+//! ```text
+//! offset = levelling (per frame)  +  stability (shared)  +  anticipation (shared)
+//!          |                         |                       |
+//!          roll toward a target,     the weakest edge on     the lateral acceleration
+//!          bounded so a stroke       each side, in angle:    the turn will bring, from
+//!          reserve is kept           never tips uphill       speed and curvature
+//! ```
+//!
+//! and the sum clipped to the stroke. Beside the cylinders, the speed limit (the paper's SPEED):
+//! the speed at which the turn's lateral acceleration leaves the weakest edge its least angle.
+//!
+//! - **Levelling** integrates each frame's downhill lean against gravity toward
+//!   `levelling.target_lean_deg`, at `levelling.gain_per_s` metres of offset per second per
+//!   radian. Its offset is bounded so every cylinder keeps `levelling.reserve_m` of stroke at
+//!   both ends: on a slope steeper than the legs can level, it stops at the lean the legs reach
+//!   with that reserve instead of at the stroke end, and the reserve is left for the turn.
+//! - **Stability** acts on the support polygon's weakest edge on each side as the bounded angle
+//!   γ = atan2(d, h) (never d/h's singularity): the error is `max(0, γ* − γ_downhill) −
+//!   max(0, γ* − γ_uphill)` with γ* = `gamma_target_deg`, positive when the downhill edge is
+//!   the weak one (raise the downhill side), negative when the uphill one is (lower it), zero
+//!   while both edges keep γ*. The law turns the error into a rate of the stability offset:
+//!   `pid` as `kp e + ki ∫e + kd de/dt` (m/s per rad), `fuzzy` as `ku · FIS(ke e, kec de/dt)`.
+//!   While the error is zero the offset returns to zero with the time constant `release_s`.
+//! - **Anticipation** is a feed-forward of the lateral acceleration toward the downhill side the
+//!   turn will bring, `a = v² (κ + horizon_s · dκ/dt)` with κ the measured path curvature
+//!   (positive toward the uphill side: its inertial force then points downhill), at
+//!   `gain_m_per_g` metres of offset per g.
+//! - **Speed limiting** (`speed_limit.enabled`): the lateral acceleration the weakest edge on
+//!   the outer side can still take before its angle falls to `speed_limit.gamma_min_deg`,
+//!   `a_cap = g cos θ (tan γ − tan γ_min) + a_now` (quasi-static, θ the slope), and the speed at
+//!   which the anticipated curvature brings it, `v = sqrt(a_cap / |κ_pred|)`, never below
+//!   `speed_limit.min_speed_m_s`. The drive slows the machine within its traction limits.
+
+mod config;
+#[cfg(test)]
+mod tests;
+
+pub use config::{
+    AntiRolloverConfig, AnticipationConfig, FuzzyLawConfig, Law, LevellingConfig, PidLawConfig,
+    SpeedLimitConfig,
+};
+
+use crate::Controller;
+use crate::boundary::{Command, CylinderCommand, CylinderId, LegKind, NUM_CYLINDERS, Observation};
+use crate::error::ControllerError;
+use crate::fuzzy::Fis;
+use crate::pid::{Pid, PidGains};
+use chassis_model::GRAVITY_M_S2;
+
+/// The cylinder pairs the structure drives; the bogies follow the front legs.
+const GROUPS: [LegKind; 2] = [LegKind::Rear, LegKind::Front];
+
+/// How near its stroke end a cylinder may be driven, m.
+const STROKE_END_M: f64 = 0.002;
+
+/// The feedback law of the stability part, built from its configuration.
+#[derive(Debug, Clone)]
+enum LawState {
+    Pid(Pid),
+    Fuzzy {
+        fis: Fis,
+        ke: f64,
+        kec: f64,
+        ku: f64,
+    },
+}
+
+/// The structure's memory; [`Controller::reset`] restores the default.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct State {
+    /// Lengths and swings at the first tick: the neutral of every offset.
+    neutral_m: Option<[f64; NUM_CYLINDERS]>,
+    neutral_swing_rad: Option<[f64; NUM_CYLINDERS]>,
+    /// Levelling offset per group in [`GROUPS`] order, m.
+    levelling_m: [f64; 2],
+    stability_m: f64,
+    /// The offset commanded per group at the last tick, m.
+    offsets_m: [f64; 2],
+    previous_error: Option<f64>,
+    error_rate: f64,
+    previous_curvature: Option<f64>,
+    curvature_rate: f64,
+}
+
+/// What the last tick computed, for the time series.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Last {
+    gamma_deg: [f64; 2],
+    error_rad: f64,
+    error_rate: f64,
+    levelling_m: [f64; 2],
+    stability_m: f64,
+    anticipation_m: f64,
+    /// Lateral acceleration toward the downhill side the turn will bring, m/s².
+    lateral_m_s2: f64,
+    speed_limit_m_s: f64,
+}
+
+impl Default for Last {
+    fn default() -> Self {
+        Last {
+            gamma_deg: [f64::NAN; 2],
+            error_rad: f64::NAN,
+            error_rate: f64::NAN,
+            levelling_m: [f64::NAN; 2],
+            stability_m: f64::NAN,
+            anticipation_m: f64::NAN,
+            lateral_m_s2: f64::NAN,
+            speed_limit_m_s: f64::NAN,
+        }
+    }
+}
+
+/// The anti-rollover structure with its law.
+#[derive(Debug, Clone)]
+pub struct AntiRolloverController {
+    config: AntiRolloverConfig,
+    law: LawState,
+    state: State,
+    last: Last,
+}
+
+impl AntiRolloverController {
+    /// Builds the structure; the fuzzy law needs its rule base, loaded (two inputs, e and ec;
+    /// one output).
+    pub fn new(config: AntiRolloverConfig, fis: Option<Fis>) -> Result<Self, ControllerError> {
+        let problems = config.problems("controller");
+        if !problems.is_empty() {
+            return Err(ControllerError::Invalid(problems));
+        }
+        let law = match (config.law, fis) {
+            (Law::Fuzzy, Some(fis)) => {
+                config::check_rule_base(&fis)?;
+                LawState::Fuzzy {
+                    fis,
+                    ke: config.fuzzy.ke,
+                    kec: config.fuzzy.kec,
+                    ku: config.fuzzy.ku_m_s,
+                }
+            }
+            (Law::Fuzzy, None) => return Err(config::missing_rule_base()),
+            (Law::Pid, _) => LawState::Pid(Pid::new(PidGains {
+                kp: config.pid.kp,
+                ki: config.pid.ki,
+                kd: config.pid.kd,
+                derivative_filter_s: config.pid.derivative_filter_s,
+                output_min: -config.pid.max_rate_m_s,
+                output_max: config.pid.max_rate_m_s,
+                rate_limit_per_s: f64::INFINITY,
+            })),
+        };
+        Ok(AntiRolloverController {
+            config,
+            law,
+            state: State::default(),
+            last: Last::default(),
+        })
+    }
+
+    pub fn config(&self) -> &AntiRolloverConfig {
+        &self.config
+    }
+
+    /// The stability error: positive when the downhill edge is below the target angle.
+    fn error_rad(&self, obs: &Observation) -> f64 {
+        let target = self.config.gamma_target_deg.to_radians();
+        let deficit = |gamma: f64| (target - gamma).max(0.0);
+        deficit(obs.edge_gamma_downhill_rad) - deficit(obs.edge_gamma_uphill_rad)
+    }
+
+    /// The law's rate of the stability offset for error `e` and its rate `ec`.
+    fn law_rate_m_s(&mut self, e: f64, ec: f64, dt: f64) -> f64 {
+        match &mut self.law {
+            // The error as the negated measurement, so the derivative acts on it.
+            LawState::Pid(pid) => pid.update(0.0, -e, dt).output,
+            LawState::Fuzzy { fis, ke, kec, ku } => match fis.eval(&[*ke * e, *kec * ec]) {
+                Ok(u) => *ku * u[0],
+                Err(_) => 0.0,
+            },
+        }
+    }
+
+    /// How far each group's offset may go each way, m: `(down, up)` with `down <= 0 <= up`,
+    /// the room left in the pair's two cylinders from their neutral lengths, minus `reserve_m`.
+    fn room_m(
+        obs: &Observation,
+        neutral: &[f64; NUM_CYLINDERS],
+        g: LegKind,
+        reserve_m: f64,
+    ) -> (f64, f64) {
+        let downhill = CylinderId::new(g, obs.downhill_side()).index();
+        let uphill = CylinderId::new(g, obs.uphill_side).index();
+        let (lo, hi) = (obs.cylinder_min_length_m, obs.cylinder_max_length_m);
+        // A positive offset extends the downhill cylinder and retracts the uphill one.
+        let up = (hi[downhill] - neutral[downhill]).min(neutral[uphill] - lo[uphill]) - reserve_m;
+        let down = (neutral[downhill] - lo[downhill]).min(hi[uphill] - neutral[uphill]) - reserve_m;
+        (-down.max(0.0), up.max(0.0))
+    }
+
+    /// Whether group `g`'s offset may grow in the direction `sign` (+1: raising the downhill
+    /// side): false when any cylinder it moves has come within `reserve_m` of the stroke end it
+    /// moves toward, or, for one that started closer than that, has reached where it started.
+    /// A bogie cylinder moves opposite to its front leg ([`Command::level_bogies`]), so the front
+    /// group's room includes its bogies' strokes.
+    fn may_move(
+        obs: &Observation,
+        neutral: &[f64; NUM_CYLINDERS],
+        g: LegKind,
+        sign: f64,
+        reserve_m: f64,
+    ) -> bool {
+        let (down, up) = (obs.downhill_side(), obs.uphill_side);
+        let mut movers = vec![
+            (CylinderId::new(g, down), sign),
+            (CylinderId::new(g, up), -sign),
+        ];
+        if g == LegKind::Front {
+            movers.push((CylinderId::new(LegKind::Bogie, down), -sign));
+            movers.push((CylinderId::new(LegKind::Bogie, up), sign));
+        }
+        movers.into_iter().all(|(id, dir)| {
+            let i = id.index();
+            let (lo, hi) = (obs.cylinder_min_length_m[i], obs.cylinder_max_length_m[i]);
+            let room = |l: f64| if dir > 0.0 { hi - l } else { l - lo };
+            room(obs.cylinder_length_m[i]) > reserve_m.min(room(neutral[i]))
+        })
+    }
+
+    fn speed_limit_m_s(
+        &self,
+        obs: &Observation,
+        curvature_pred: f64,
+        toward_uphill: f64,
+    ) -> Option<f64> {
+        let c = &self.config.speed_limit;
+        if !c.enabled || curvature_pred.abs() < 1e-4 {
+            return None;
+        }
+        // The edge on the outer side of the turn: its inertial force points away from the
+        // turn's centre, down the slope for a turn toward the uphill side.
+        let outward_down = curvature_pred * toward_uphill > 0.0;
+        let gamma = if outward_down {
+            obs.edge_gamma_downhill_rad
+        } else {
+            obs.edge_gamma_uphill_rad
+        };
+        let max = 80f64.to_radians();
+        let tan = |a: f64| a.clamp(-max, max).tan();
+        let v = obs.speed_m_s.max(0.0);
+        let a_now = v * v * obs.turn_curvature_1_m.abs();
+        let g_n = GRAVITY_M_S2 * obs.slope_rad.cos();
+        let a_cap = g_n * (tan(gamma) - tan(c.gamma_min_deg.to_radians())) + a_now;
+        let limit = (a_cap.max(0.0) / curvature_pred.abs()).sqrt();
+        Some(limit.max(c.min_speed_m_s))
+    }
+}
+
+impl Controller for AntiRolloverController {
+    fn update(&mut self, obs: &Observation) -> Command {
+        let mut cmd = Command::hold();
+        let neutral_swing = *self
+            .state
+            .neutral_swing_rad
+            .get_or_insert(obs.leg_swing_rad);
+        cmd.level_bogies(obs, &neutral_swing);
+        let neutral = *self.state.neutral_m.get_or_insert(obs.cylinder_length_m);
+        let dt = if obs.dt_s.is_finite() && obs.dt_s > 0.0 {
+            obs.dt_s
+        } else {
+            0.0
+        };
+        let e = self.error_rad(obs);
+        if !e.is_finite() || !obs.turn_curvature_1_m.is_finite() || !obs.speed_m_s.is_finite() {
+            // Nothing sensible to act on: hold rather than poison the state.
+            return cmd;
+        }
+        // Error rate and curvature rate, filtered.
+        let filtered = |prev: Option<f64>, now: f64, rate: f64, tf: f64| match prev {
+            Some(p) if dt > 0.0 => rate + dt / (tf + dt) * ((now - p) / dt - rate),
+            _ => rate,
+        };
+        self.state.error_rate = filtered(
+            self.state.previous_error,
+            e,
+            self.state.error_rate,
+            self.config.rate_filter_s,
+        );
+        self.state.previous_error = Some(e);
+        let kappa = obs.turn_curvature_1_m;
+        self.state.curvature_rate = filtered(
+            self.state.previous_curvature,
+            kappa,
+            self.state.curvature_rate,
+            self.config.anticipation.rate_filter_s,
+        );
+        self.state.previous_curvature = Some(kappa);
+
+        // Levelling, per frame.
+        let lev = self.config.levelling;
+        let frames = [obs.rear, obs.front];
+        for (k, &g) in GROUPS.iter().enumerate() {
+            let (lo, hi) = Self::room_m(obs, &neutral, g, lev.reserve_m);
+            let lean = frames[k].downhill_lean_rad(obs.uphill_side) + obs.slope_rad;
+            let rate = lev.gain_per_s * (lean - lev.target_lean_deg.to_radians());
+            let now = self.state.levelling_m[k];
+            let next = now + rate * dt;
+            let grows = (next - now).signum();
+            let next = if Self::may_move(obs, &neutral, g, grows, lev.reserve_m) {
+                next
+            } else {
+                now
+            };
+            self.state.levelling_m[k] = if lev.enabled { next.clamp(lo, hi) } else { 0.0 };
+        }
+
+        // Stability: the law's rate, integrated; released toward zero while both edges keep
+        // the target.
+        let rate = self.law_rate_m_s(e, self.state.error_rate, dt);
+        let mut stability = self.state.stability_m + rate * dt;
+        if e == 0.0 && self.config.release_s > 0.0 {
+            stability -= stability * (dt / (self.config.release_s + dt));
+        }
+
+        // Anticipation: the lateral acceleration toward the downhill side the turn will bring.
+        let toward_uphill = obs.uphill_side.sign();
+        let kappa_pred = kappa + self.config.anticipation.horizon_s * self.state.curvature_rate;
+        let v = obs.speed_m_s.max(0.0);
+        let lateral = v * v * kappa_pred * toward_uphill;
+        let anticipation = self.config.anticipation.gain_m_per_g * lateral / GRAVITY_M_S2;
+
+        // The stability offset kept within the room the other parts leave in every pair (its
+        // anti-windup), then the sum within the stroke.
+        let others = self.state.levelling_m.map(|l| l + anticipation);
+        let rooms = GROUPS.map(|g| Self::room_m(obs, &neutral, g, 0.0));
+        let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+        for (room, other) in rooms.iter().zip(others) {
+            lo = lo.max(room.0 - other);
+            hi = hi.min(room.1 - other);
+        }
+        if lo <= hi {
+            stability = stability.clamp(lo, hi);
+        }
+        self.state.stability_m = stability;
+        let mut offsets = [0.0; 2];
+        for (k, &g) in GROUPS.iter().enumerate() {
+            let wanted = (others[k] + stability).clamp(rooms[k].0, rooms[k].1);
+            let now = self.state.offsets_m[k];
+            // Hold where a cylinder it moves (a bogie following its front leg) is at its end.
+            let grows = (wanted - now).signum();
+            offsets[k] = if Self::may_move(obs, &neutral, g, grows, STROKE_END_M) {
+                wanted
+            } else {
+                now
+            };
+        }
+        self.state.offsets_m = offsets;
+
+        for (k, &g) in GROUPS.iter().enumerate() {
+            for (side, sign) in [(obs.downhill_side(), 1.0), (obs.uphill_side, -1.0)] {
+                let id = CylinderId::new(g, side);
+                let target_m = neutral[id.index()] + sign * offsets[k];
+                cmd.set(id, CylinderCommand::Length { target_m });
+            }
+        }
+        cmd.speed_limit_m_s = self.speed_limit_m_s(obs, kappa_pred, toward_uphill);
+        self.last = Last {
+            gamma_deg: [obs.edge_gamma_downhill_rad, obs.edge_gamma_uphill_rad]
+                .map(f64::to_degrees),
+            error_rad: e,
+            error_rate: self.state.error_rate,
+            levelling_m: self.state.levelling_m,
+            stability_m: self.state.stability_m,
+            anticipation_m: anticipation,
+            lateral_m_s2: lateral,
+            speed_limit_m_s: cmd.speed_limit_m_s.unwrap_or(f64::NAN),
+        };
+        cmd
+    }
+
+    fn reset(&mut self) {
+        self.state = State::default();
+        self.last = Last::default();
+        if let LawState::Pid(pid) = &mut self.law {
+            pid.reset();
+        }
+    }
+
+    fn name(&self) -> &str {
+        match self.config.law {
+            Law::Pid => "anti_rollover(pid)",
+            Law::Fuzzy => "anti_rollover(fuzzy)",
+        }
+    }
+
+    fn signal_names(&self) -> Vec<String> {
+        [
+            "gamma_downhill_deg",
+            "gamma_uphill_deg",
+            "error_rad",
+            "error_rate",
+            "levelling_rear_m",
+            "levelling_front_m",
+            "stability_m",
+            "anticipation_m",
+            "lateral_m_s2",
+            "speed_limit_m_s",
+        ]
+        .iter()
+        .map(|n| format!("ar.{n}"))
+        .collect()
+    }
+
+    fn signal_values(&self) -> Vec<f64> {
+        let l = &self.last;
+        vec![
+            l.gamma_deg[0],
+            l.gamma_deg[1],
+            l.error_rad,
+            l.error_rate,
+            l.levelling_m[0],
+            l.levelling_m[1],
+            l.stability_m,
+            l.anticipation_m,
+            l.lateral_m_s2,
+            l.speed_limit_m_s,
+        ]
+    }
+}
