@@ -122,6 +122,8 @@ pub struct SpeedLimitConfig {
     pub gamma_min_deg: f64,
     /// The limit never goes below this, m/s.
     pub min_speed_m_s: f64,
+    /// The fastest the limit may rise again, m/s².
+    pub rise_m_s2: f64,
 }
 
 impl Default for SpeedLimitConfig {
@@ -130,6 +132,7 @@ impl Default for SpeedLimitConfig {
             enabled: false,
             gamma_min_deg: 5.0,
             min_speed_m_s: 1.0,
+            rise_m_s2: 0.5,
         }
     }
 }
@@ -199,6 +202,7 @@ impl AntiRolloverConfig {
                 self.anticipation.rate_filter_s,
             ),
             ("speed_limit.min_speed_m_s", self.speed_limit.min_speed_m_s),
+            ("speed_limit.rise_m_s2", self.speed_limit.rise_m_s2),
         ];
         for (key, v) in non_negative {
             // A negative gain would silently invert the sign convention.

@@ -88,6 +88,8 @@ struct State {
     previous_error: Option<f64>,
     error_rate: f64,
     previous_curvature: Option<f64>,
+    /// The speed limit of the last tick, m/s.
+    speed_limit_m_s: Option<f64>,
     curvature_rate: f64,
 }
 
@@ -235,6 +237,21 @@ impl AntiRolloverController {
         })
     }
 
+    /// The limit falls at once but rises no faster than `speed_limit.rise_m_s2`, so a machine
+    /// slowed for a turn is not sent off again the moment its edge recovers; once no limit is
+    /// wanted and the slewed one is 1 m/s above the speed, there is none.
+    fn slewed_limit(&self, wanted: Option<f64>, speed_m_s: f64, dt: f64) -> Option<f64> {
+        let Some(previous) = self.state.speed_limit_m_s else {
+            return wanted;
+        };
+        let risen = previous + self.config.speed_limit.rise_m_s2 * dt;
+        match wanted {
+            Some(w) => Some(w.min(risen)),
+            None if risen > speed_m_s.max(0.0) + 1.0 => None,
+            None => Some(risen),
+        }
+    }
+
     fn speed_limit_m_s(
         &self,
         obs: &Observation,
@@ -371,7 +388,9 @@ impl Controller for AntiRolloverController {
                 cmd.set(id, CylinderCommand::Length { target_m });
             }
         }
-        cmd.speed_limit_m_s = self.speed_limit_m_s(obs, kappa_pred, toward_uphill);
+        let wanted = self.speed_limit_m_s(obs, kappa_pred, toward_uphill);
+        cmd.speed_limit_m_s = self.slewed_limit(wanted, obs.speed_m_s, dt);
+        self.state.speed_limit_m_s = cmd.speed_limit_m_s;
         self.last = Last {
             gamma_deg: [obs.edge_gamma_downhill_rad, obs.edge_gamma_uphill_rad]
                 .map(f64::to_degrees),

@@ -154,6 +154,7 @@ fn the_speed_limit_leaves_the_outer_edge_its_least_angle() {
             enabled: true,
             gamma_min_deg: 5.0,
             min_speed_m_s: 0.5,
+            rise_m_s2: 0.5,
         },
         ..AntiRolloverConfig::default()
     };
@@ -167,6 +168,7 @@ fn the_speed_limit_leaves_the_outer_edge_its_least_angle() {
             enabled: true,
             gamma_min_deg: 5.0,
             min_speed_m_s: 0.5,
+            rise_m_s2: 0.5,
         },
         ..AntiRolloverConfig::default()
     });
