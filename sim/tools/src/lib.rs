@@ -7,6 +7,8 @@
 //!   and JUnit report files;
 //! - [`sweep`]: a scenario over a grid of overrides and Monte-Carlo draws, resumable from its
 //!   case records, in shards and merged; the results table, the summary and the stability map;
+//! - [`tune`]: the candidates of a finished sweep (the values of its gain axes) ranked over
+//!   its training cases: fewest rollovers, the largest least index, the least speed given up;
 //! - [`paper`]: the paper's cases run and compared with the paper, in markdown with plots;
 //! - [`progress`]: a bar on a terminal, a line per finished item in a log;
 //! - [`shipped`]: the scenarios and assets embedded in the binary, addressable by name;
@@ -30,5 +32,6 @@ pub mod plot;
 pub mod progress;
 pub mod shipped;
 pub mod sweep;
+pub mod tune;
 pub mod verdict;
 pub mod visual;
