@@ -47,6 +47,10 @@ enum Command {
     Sweep(commands::sweep::Args),
     /// Combine the output folders of a sweep's shards into the files one run would write.
     Merge(commands::sweep::MergeArgs),
+    /// Rank the candidates of a finished sweep (the values of its --by axes) over its other
+    /// axes' cases: fewest rollovers, then the largest least index, then the least speed given
+    /// up; tune.csv and tune.md beside results.csv.
+    Tune(commands::tune::Args),
     /// Run the paper's cases and write the comparison report (markdown and PNG plots).
     Report(commands::report::Args),
     /// Steps per second and real-time factor of the reference scenario (median of runs), and
@@ -73,6 +77,7 @@ fn main() -> ExitCode {
         Command::Report(args) => commands::report::run(&args),
         Command::Sweep(args) => commands::sweep::run(&args),
         Command::Merge(args) => commands::sweep::merge(&args),
+        Command::Tune(args) => commands::tune::run(&args),
         Command::Kinematics(args) => commands::kinematics::run(&args),
         Command::Static(args) => commands::static_analysis::run(&args),
         Command::FuzzyEval(args) => commands::fuzzy_eval::run(&args),

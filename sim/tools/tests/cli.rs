@@ -632,3 +632,72 @@ fn a_missing_controller_fmu_exits_2_naming_the_scenario_and_the_fmu() {
     assert!(!e.contains("panicked"), "{e}");
     let _ = std::fs::remove_dir_all(out);
 }
+
+/// `tune` on a sweep folder made by hand (no case is run): an unknown axis is bad input naming
+/// the axes there are, and the candidates of a good one are ranked by the objective.
+#[test]
+fn tune_ranks_the_candidates_of_a_sweep_folder() {
+    let dir = std::env::temp_dir().join(format!("chassis_cli_tune_{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("folder");
+    // kp=0.5 rolls over once; kp=2 and kp=1 tie on rollovers and (within 1e-3) on the least
+    // index, and kp=2 gives up less speed.
+    let mut text = "case,controller.kp,manoeuvre.speed_m_s,status,rollover,min_index_polygon,\
+                    speed_given_up_m_s,result_hash,error\n"
+        .to_owned();
+    for (i, row) in [
+        "0.5,4,ok,false,0.40,0.1",
+        "0.5,6,ok,true,0.01,0.0",
+        "1,4,ok,false,0.38,0.6",
+        "1,6,ok,false,0.2104,0.5",
+        "2,4,ok,false,0.37,0.2",
+        "2,6,ok,false,0.2100,0.3",
+    ]
+    .iter()
+    .enumerate()
+    {
+        text.push_str(&format!("{i},{row},0123456789abcdef,\n"));
+    }
+    std::fs::write(dir.join("results.csv"), text).expect("results.csv");
+    let folder = dir.to_str().expect("utf-8");
+
+    let o = chassis_sim(&["tune", folder, "--by", "controller.kd"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(
+        e.contains("results.csv")
+            && e.contains("--by controller.kd: no such axis")
+            && e.contains("`controller.kp`, `manoeuvre.speed_m_s`")
+            && !e.contains("panicked"),
+        "{e}"
+    );
+    assert!(!dir.join("tune.csv").exists());
+
+    let o = chassis_sim(&["tune", folder, "--by", "controller.kp", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("JSON");
+    let order: Vec<&str> = v["candidates"]
+        .as_array()
+        .expect("candidates")
+        .iter()
+        .map(|c| c["values"]["controller.kp"].as_str().expect("kp"))
+        .collect();
+    assert_eq!(order, ["2", "1", "0.5"]);
+    assert_eq!(v["candidates"][1]["decided_by"], "speed given up");
+    assert_eq!(v["candidates"][2]["rollovers"], 1);
+    let csv = std::fs::read_to_string(dir.join("tune.csv")).expect("tune.csv");
+    assert!(
+        csv.lines().nth(1).is_some_and(|l| l.starts_with("1,2,")),
+        "{csv}"
+    );
+    assert!(dir.join("tune.md").is_file());
+
+    let o = chassis_sim(&["tune", folder, "--by", "controller.kp"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains("best: controller.kp=2"),
+        "{}",
+        stdout(&o)
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

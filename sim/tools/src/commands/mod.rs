@@ -9,6 +9,7 @@ pub mod report;
 pub mod run;
 pub mod static_analysis;
 pub mod sweep;
+pub mod tune;
 
 pub use sim::run::load_chassis;
 
