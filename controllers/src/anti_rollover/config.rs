@@ -12,6 +12,8 @@ pub enum Law {
     #[default]
     Pid,
     Fuzzy,
+    /// No stability loop: levelling, anticipation and speed limiting only.
+    None,
 }
 
 /// The PID law (`[controller.pid]`): the rate of the stability offset, m/s per rad of error.

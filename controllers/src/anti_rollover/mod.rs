@@ -65,6 +65,7 @@ const STROKE_END_M: f64 = 0.002;
 /// The feedback law of the stability part, built from its configuration.
 #[derive(Debug, Clone)]
 enum LawState {
+    None,
     Pid(Pid),
     Fuzzy {
         fis: Fis,
@@ -150,6 +151,7 @@ impl AntiRolloverController {
                 }
             }
             (Law::Fuzzy, None) => return Err(config::missing_rule_base()),
+            (Law::None, _) => LawState::None,
             (Law::Pid, _) => LawState::Pid(Pid::new(PidGains {
                 kp: config.pid.kp,
                 ki: config.pid.ki,
@@ -182,6 +184,7 @@ impl AntiRolloverController {
     /// The law's rate of the stability offset for error `e` and its rate `ec`.
     fn law_rate_m_s(&mut self, e: f64, ec: f64, dt: f64) -> f64 {
         match &mut self.law {
+            LawState::None => 0.0,
             // The error as the negated measurement, so the derivative acts on it.
             LawState::Pid(pid) => pid.update(0.0, -e, dt).output,
             LawState::Fuzzy { fis, ke, kec, ku } => match fis.eval(&[*ke * e, *kec * ec]) {
@@ -417,6 +420,7 @@ impl Controller for AntiRolloverController {
         match self.config.law {
             Law::Pid => "anti_rollover(pid)",
             Law::Fuzzy => "anti_rollover(fuzzy)",
+            Law::None => "anti_rollover(levelling)",
         }
     }
 

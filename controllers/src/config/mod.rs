@@ -69,7 +69,7 @@ impl ControllerConfig {
             ControllerConfig::AntiRollover(c) => {
                 let fis = match c.law {
                     Law::Fuzzy => Some(Fis::load(base_dir.join(&c.fuzzy.rule_base))?),
-                    Law::Pid => None,
+                    Law::Pid | Law::None => None,
                 };
                 Box::new(AntiRolloverController::new(c.clone(), fis)?)
             }

@@ -28,6 +28,7 @@
 
 mod actuate;
 mod control;
+pub mod fit;
 mod log;
 mod observe;
 mod physics;

@@ -1,6 +1,7 @@
 //! A run made ready: the scenario loaded (from a file or the embedded default, with `--set`
 //! overrides), its chassis loaded, the scenario checked against the chassis' own limits (the
-//! waist's steering range), the controller built. Every way of running a scenario (a single
+//! waist's steering range, the controller's reach and loop gain on the slope: `fit`), the
+//! controller built. Every way of running a scenario (a single
 //! run, a check, a sweep's case, a benchmark, a convergence study, the paper comparison) goes
 //! through [`prepare`] or [`Prepared::new`], so every one of them is checked the same way.
 //!
@@ -57,6 +58,9 @@ pub struct Prepared {
     pub controller: Box<dyn Controller + Send>,
     /// The scenario file it was read from, `None` for the embedded default.
     pub file: Option<PathBuf>,
+    /// What is doubtful about the controller on this machine and slope, each starting with
+    /// its key ([`super::fit`]): a target the legs cannot reach, a loop that overshoots.
+    pub warnings: Vec<String>,
 }
 
 /// Load the scenario `file` (the embedded default when `None`) with `overrides` and prepare it.
@@ -82,6 +86,13 @@ impl Prepared {
                 chassis: chassis.source().to_owned(),
                 problems,
             })?;
+        let (problems, warnings) = super::fit::controller_fit(&scenario, &chassis);
+        if !problems.is_empty() {
+            return Err(PrepareError::DoesNotFit {
+                chassis: chassis.source().to_owned(),
+                problems,
+            });
+        }
         let base = file.and_then(Path::parent).unwrap_or(Path::new("."));
         let controller =
             scenario
@@ -96,6 +107,7 @@ impl Prepared {
             chassis,
             controller,
             file: file.map(Path::to_path_buf),
+            warnings,
         })
     }
 

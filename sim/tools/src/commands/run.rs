@@ -35,6 +35,9 @@ pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
         .map(sim_tools::shipped::resolve)
         .transpose()?;
     let prepared = sim::run::prepare(file.as_deref(), &args.set)?;
+    for w in &prepared.warnings {
+        eprintln!("warning: {w}");
+    }
     let targets = sim_tools::visual::Targets {
         rrd: args.rrd.clone(),
         spawn: args.spawn,

@@ -41,6 +41,41 @@ const CASES: &[Case] = &[
     case("drive_turn_30deg_9ms_fuzzy", 30, 9, "fuzzy"),
 ];
 
+/// The cases run for the two readings of the paper's speeds: the open loop read as km/h, and
+/// the anti-rollover structure with each law in both readings. Shown only in the report's
+/// table of both readings.
+const READINGS: &[Reading] = &[
+    reading("drive_turn_30deg_9kmh", 30, true, "none"),
+    reading("drive_turn_25deg_9kmh", 25, true, "none"),
+    reading("drive_turn_30deg_9ms_structure_pid", 30, false, "pid"),
+    reading("drive_turn_30deg_9kmh_structure_pid", 30, true, "pid"),
+    reading("drive_turn_30deg_9ms_structure_fuzzy", 30, false, "fuzzy"),
+    reading("drive_turn_30deg_9kmh_structure_fuzzy", 30, true, "fuzzy"),
+    reading("drive_turn_25deg_9ms_structure_pid", 25, false, "pid"),
+    reading("drive_turn_25deg_9kmh_structure_pid", 25, true, "pid"),
+    reading("drive_turn_25deg_9ms_structure_fuzzy", 25, false, "fuzzy"),
+    reading("drive_turn_25deg_9kmh_structure_fuzzy", 25, true, "fuzzy"),
+];
+
+/// A case of the two readings: the paper's 9 (m/s as printed, or km/h), one articulation,
+/// the open loop (`none`) or the structure with a law.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Reading {
+    pub stem: &'static str,
+    pub articulation_deg: u32,
+    pub kmh: bool,
+    pub law: &'static str,
+}
+
+const fn reading(stem: &'static str, art: u32, kmh: bool, law: &'static str) -> Reading {
+    Reading {
+        stem,
+        articulation_deg: art,
+        kmh,
+        law,
+    }
+}
+
 const fn case(stem: &'static str, art: u32, v: u32, control: &'static str) -> Case {
     Case {
         stem,
@@ -121,7 +156,9 @@ pub fn write_comparison(
 ) -> Result<PathBuf, PaperError> {
     let files: Vec<PathBuf> = CASES
         .iter()
-        .map(|c| paper_dir.join(format!("{}.toml", c.stem)))
+        .map(|c| c.stem)
+        .chain(READINGS.iter().map(|r| r.stem))
+        .map(|stem| paper_dir.join(format!("{stem}.toml")))
         .collect();
     let scenarios: Vec<(PathBuf, Scenario)> = batch::load_all(&files)?;
     // A case that cannot run or diverges shows as a missing or failed summary below.
@@ -133,14 +170,22 @@ pub fn write_comparison(
     });
     view.done();
     ran?;
+    let read_summary = |file: &Path| -> Result<Summary, PaperError> {
+        // Read back as written, so the figures are those of the file.
+        let dir = batch::run_dir(runs_dir, file);
+        std::fs::read_to_string(dir.join(sim::record::SUMMARY_FILE))
+            .ok()
+            .and_then(|t| serde_json::from_str(&t).ok())
+            .ok_or_else(|| PaperError::NoSummary(batch::shown(file).display().to_string()))
+    };
+    let mut readings = Vec::new();
+    for (reading, (file, _)) in READINGS.iter().zip(&scenarios[CASES.len()..]) {
+        readings.push((*reading, read_summary(file)?));
+    }
     let mut runs = Vec::new();
     for (case, (file, scenario)) in CASES.iter().zip(&scenarios) {
         let dir = batch::run_dir(runs_dir, file);
-        // Read back as written, so the figures are those of the file.
-        let summary: Summary = std::fs::read_to_string(dir.join(sim::record::SUMMARY_FILE))
-            .ok()
-            .and_then(|t| serde_json::from_str(&t).ok())
-            .ok_or_else(|| PaperError::NoSummary(batch::shown(file).display().to_string()))?;
+        let summary = read_summary(file)?;
         let series = read_series(&dir.join(sim::record::TIMESERIES_FILE), &channels())?;
         runs.push(CaseRun {
             case: *case,
@@ -163,7 +208,7 @@ pub fn write_comparison(
         source,
     })?;
     let figures = figures::draw_all(&runs, out)?;
-    let text = tables::markdown(&runs, &figures);
+    let text = tables::markdown(&runs, &readings, &figures);
     let path = out.join("README.md");
     std::fs::write(&path, text).map_err(|source| PaperError::Write {
         path: path.clone(),

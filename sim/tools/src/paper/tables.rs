@@ -3,7 +3,7 @@
 //! the shipped chassis, for its statics and strokes) when the report is written.
 
 use super::reference;
-use super::{CaseRun, Figure, find};
+use super::{CaseRun, Figure, Reading, find};
 use chassis_model::steering::{SideSlope, TurnDirection, static_analysis};
 use chassis_model::{Chassis, CylinderId, Side};
 use std::fmt::Write as _;
@@ -65,7 +65,93 @@ fn statics() -> Vec<StaticRow> {
         .collect()
 }
 
-pub(super) fn markdown(runs: &[CaseRun], figures: &[Figure]) -> String {
+/// One reading's cell: the outcome, the least-stable edge, the speed given up and the cylinders'
+/// length range.
+fn reading_cell(s: &sim::metrics::Summary) -> String {
+    let cm = |v: Option<f64>| v.map_or_else(|| "–".to_owned(), |v| format!("{:.1}", v * 100.0));
+    let outcome = match s.rollover_time_s {
+        Some(t) => format!("rolls over at {t:.2} s"),
+        None => "stays upright".to_owned(),
+    };
+    format!(
+        "{outcome}; least edge index {}; speed given up {} m/s; cylinders {}..{} cm",
+        f3(s.min_index_polygon),
+        s.speed_given_up_m_s
+            .map_or_else(|| "–".to_owned(), |v| format!("{v:.2}")),
+        cm(s.min_cylinder_length_m),
+        cm(s.max_cylinder_length_m)
+    )
+}
+
+/// The paper's 9 m/s cases in both readings of its speeds, the open loop and the anti-rollover
+/// structure with each law.
+fn both_readings(w: &mut String, readings: &[(Reading, sim::metrics::Summary)]) {
+    let _ = writeln!(
+        w,
+        "## Both readings of the paper's speeds\n\n\
+         The paper's speeds cannot be this machine's in m/s (its quasi-static bound on the slope \
+         is under 3 m/s, below); read as km/h they are speeds it can take. Each 9 m/s case is \
+         run as printed and read as km/h (2.5 m/s), left alone and under the anti-rollover \
+         structure (`scenarios/paper/*_structure_*.toml`: levelling with a stroke reserve, the \
+         weakest edges, turn anticipation and speed limiting, as tuned in `docs/control`). The \
+         least edge index is the loaded support polygon's, before any rollover. Where the \
+         structure keeps the machine upright it does so by slowing it for the turn: the speed \
+         given up is the largest shortfall below the manoeuvre's speed after the turn starts.\n"
+    );
+    let _ = writeln!(
+        w,
+        "| case | paper | as printed: 9 m/s | read as km/h: 2.5 m/s |\n|---|---|---|---|"
+    );
+    let cell = |art: u32, kmh: bool, law: &str| {
+        readings
+            .iter()
+            .find(|(r, _)| r.articulation_deg == art && r.kmh == kmh && r.law == law)
+            .map(|(_, s)| reading_cell(s))
+    };
+    for art in [30, 25] {
+        for law in ["none", "pid", "fuzzy"] {
+            let printed = if law == "none" {
+                None
+            } else {
+                cell(art, false, law)
+            };
+            let Some(kmh) = cell(art, true, law) else {
+                continue;
+            };
+            let (what, paper) = match law {
+                "none" => (
+                    "open loop".to_owned(),
+                    if art == 30 {
+                        "rolls over"
+                    } else {
+                        "rolls over, min index ≈ −0.2"
+                    }
+                    .to_owned(),
+                ),
+                l => (
+                    format!(
+                        "structure, {} law",
+                        if l == "pid" { "PID" } else { "fuzzy" }
+                    ),
+                    format!(
+                        "{} control stays upright, min index {}",
+                        if l == "pid" { "PID" } else { "fuzzy" },
+                        reference::controlled_min_index(art).map_or("–", |r| r.said)
+                    ),
+                ),
+            };
+            let printed = printed.unwrap_or_else(|| "see the table above".to_owned());
+            let _ = writeln!(w, "| {art}°, {what} | {paper} | {printed} | {kmh} |");
+        }
+    }
+    w.push('\n');
+}
+
+pub(super) fn markdown(
+    runs: &[CaseRun],
+    readings: &[(Reading, sim::metrics::Summary)],
+    figures: &[Figure],
+) -> String {
     let mut m = String::new();
     let w = &mut m;
     // The scenarios' own values, so the text follows the files.
@@ -185,6 +271,7 @@ pub(super) fn markdown(runs: &[CaseRun], figures: &[Figure]) -> String {
         level.join(", "),
         slope.join(", ")
     );
+    both_readings(w, readings);
     let _ = writeln!(
         w,
         "## Figures\n\nEach figure is written twice, as the PNG shown here and as an SVG beside \
