@@ -186,13 +186,17 @@ pub fn controller_fit(scenario: &Scenario, chassis: &Chassis) -> (Vec<Problem>, 
                     r.gamma_reachable_rad.to_degrees()
                 ));
             }
+            // Within a degree of the standing machine's own angle the capacity is nil: the
+            // contour-holding steering alone slows the machine to its least speed.
             if c.speed_limit.enabled
-                && c.speed_limit.gamma_min_deg.to_radians() >= r.gamma_at_rest_rad
+                && c.speed_limit.gamma_min_deg.to_radians()
+                    >= r.gamma_at_rest_rad - 1f64.to_radians()
             {
                 warnings.push(format!(
-                    "controller.speed_limit.gamma_min_deg: {}° is not below the {:.1}° of the \
-                     weakest edge of the machine standing on this {slope_deg}° slope: any turn \
-                     toward the uphill side will be slowed to min_speed_m_s",
+                    "controller.speed_limit.gamma_min_deg: {}° is not a degree below the {:.1}° of \
+                     the weakest edge of the machine standing on this {slope_deg}° slope: the \
+                     machine will be held at min_speed_m_s whenever it steers toward the uphill \
+                     side, however little",
                     c.speed_limit.gamma_min_deg,
                     r.gamma_at_rest_rad.to_degrees()
                 ));
