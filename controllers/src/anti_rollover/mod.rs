@@ -23,6 +23,8 @@
 //!   radian. Its offset is bounded so every cylinder keeps `levelling.reserve_m` of stroke at
 //!   both ends: on a slope steeper than the legs can level, it stops at the lean the legs reach
 //!   with that reserve instead of at the stroke end, and the reserve is left for the turn.
+//!   The lean against gravity is taken as the lean against the ground plus the slope, which
+//!   holds while the machine runs along the contour (its heading across the fall line).
 //! - **Stability** acts on the support polygon's weakest edge on each side as the bounded angle
 //!   γ = atan2(d, h) (never d/h's singularity): the error is `max(0, γ* − γ_downhill) −
 //!   max(0, γ* − γ_uphill)` with γ* = `gamma_target_deg`, positive when the downhill edge is
