@@ -253,6 +253,18 @@ impl AntiRolloverConfig {
             ),
             _ => {}
         }
+        if self.law == Law::None
+            && !self.levelling.enabled
+            && self.anticipation.gain_m_per_g == 0.0
+            && !self.speed_limit.enabled
+        {
+            bad(
+                "law",
+                "law = \"none\" with levelling, anticipation and speed limiting all off: the \
+                 structure would drive nothing"
+                    .to_string(),
+            );
+        }
         if self.levelling.enabled && self.levelling.gain_per_s == 0.0 {
             bad(
                 "levelling.gain_per_s",

@@ -204,6 +204,21 @@ fn bad_configurations_are_named() {
     ] {
         assert!(keys.iter().any(|k| k == key), "{key} not in {keys:?}");
     }
+    let nothing = AntiRolloverConfig {
+        law: Law::None,
+        levelling: LevellingConfig {
+            enabled: false,
+            ..LevellingConfig::default()
+        },
+        anticipation: AnticipationConfig {
+            gain_m_per_g: 0.0,
+            ..AnticipationConfig::default()
+        },
+        ..AntiRolloverConfig::default()
+    };
+    let problems = nothing.problems("controller");
+    assert_eq!(problems.len(), 1, "{problems:?}");
+    assert_eq!(problems[0].key, "controller.law");
     let fuzzy = AntiRolloverConfig {
         law: Law::Fuzzy,
         ..AntiRolloverConfig::default()
