@@ -248,9 +248,17 @@ fn the_paper_report_is_written_to_paper_report_here() {
     ok(&o, "report paper");
     assert!(dir.join("work/paper-report/README.md").is_file());
     let err = stderr(&o);
+    // The report runs every case of scenarios/paper: the paper's, and the readings of its speeds.
+    let cases = std::fs::read_dir(chassis_tests::repo("scenarios/paper"))
+        .expect("the paper cases")
+        .filter(|e| {
+            e.as_ref()
+                .is_ok_and(|e| e.path().extension().is_some_and(|x| x == "toml"))
+        })
+        .count();
     assert_eq!(
         err.lines().filter(|l| l.starts_with('[')).count(),
-        11,
+        cases,
         "a progress line per paper case:\n{err}"
     );
 }

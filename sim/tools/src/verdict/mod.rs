@@ -3,7 +3,8 @@
 //! The verdict first (upright, rolled over and why, or failed and why), then the figures an
 //! engineer reads next, each with its time and where on the machine: the least stable index and
 //! its edge, the first lift-off (any, downhill, after the turn starts) by tyre, side and place,
-//! the peak cylinder force against its rating, the articulation, the run's speed and the files
+//! the peak cylinder force against its rating, the cylinders' lengths and reserve, the
+//! articulation, the speed given up in the turn, the run's speed and the files
 //! written. `summary.json` keeps every figure at full precision; this is its reading.
 
 use std::fmt::Write as _;
@@ -103,8 +104,26 @@ pub fn describe(summary: &Summary, cx: &Context<'_>) -> String {
             ),
         );
     }
+    if let (Some(lo), Some(hi)) = (summary.min_cylinder_length_m, summary.max_cylinder_length_m) {
+        let reserve = summary.min_stroke_reserve_m.map_or(String::new(), |r| {
+            format!(
+                ", least stroke left while driving straight {:.1} mm",
+                r * 1e3
+            )
+        });
+        row(
+            "cylinder lengths",
+            format!("{:.1}..{:.1} cm{reserve}", lo * 100.0, hi * 100.0),
+        );
+    }
     if let Some(a) = summary.max_abs_articulation_deg {
         row("largest articulation", format!("{a:.1}°"));
+    }
+    if let Some(v) = summary.speed_given_up_m_s {
+        row(
+            "speed given up",
+            format!("{v:.2} m/s below the manoeuvre's speed at most, after the turn starts"),
+        );
     }
     if let Some(d) = summary.tilt_liftoff_deg {
         row("tilt table lift-off", format!("{d:.2}°"));

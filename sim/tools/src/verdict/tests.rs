@@ -109,3 +109,25 @@ fn a_failed_run_leads_with_the_failure() {
         Some("FAILED: stopped at t = 3.000 s: the machine fell through the ground")
     );
 }
+
+#[test]
+fn the_cylinders_range_reserve_and_the_speed_given_up_are_read_out() {
+    let (scenario, chassis) = default_run();
+    let mut s = Summary::new();
+    s.complete();
+    s.min_cylinder_length_m = Some(0.5038);
+    s.max_cylinder_length_m = Some(0.6346);
+    s.min_stroke_reserve_m = Some(0.0017);
+    s.speed_given_up_m_s = Some(1.0332);
+    let text = describe(&s, &context(&scenario, &chassis));
+    assert!(
+        text.contains(
+            "cylinder lengths         50.4..63.5 cm, least stroke left while driving straight 1.7 mm"
+        ),
+        "{text}"
+    );
+    assert!(
+        text.contains("speed given up           1.03 m/s below"),
+        "{text}"
+    );
+}
