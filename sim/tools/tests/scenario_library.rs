@@ -37,7 +37,11 @@ fn every_shipped_scenario_loads_and_validates() {
             .filter(|(f, _)| f.parent().is_some_and(|p| p.ends_with(dir)))
             .count()
     };
-    assert_eq!(count("paper"), 11, "the paper's eleven cases");
+    assert_eq!(
+        count("paper"),
+        21,
+        "the paper's eleven cases and the ten of its speeds' two readings"
+    );
     assert!(count("validation") >= 4, "tilt tables, circle, park");
     assert!(count("regression") >= 3);
     assert!(count("examples") >= 4);
