@@ -33,6 +33,21 @@ fn offset(cmd: &Command, g: LegKind, obs: &Observation) -> f64 {
     d
 }
 
+/// The stability part alone: no levelling, no anticipation, no speed limit.
+fn stability_only() -> AntiRolloverConfig {
+    AntiRolloverConfig {
+        levelling: LevellingConfig {
+            enabled: false,
+            ..LevellingConfig::default()
+        },
+        anticipation: AnticipationConfig {
+            gain_m_per_g: 0.0,
+            ..AnticipationConfig::default()
+        },
+        ..AntiRolloverConfig::default()
+    }
+}
+
 fn controller(config: AntiRolloverConfig) -> AntiRolloverController {
     AntiRolloverController::new(config, None).unwrap()
 }
@@ -59,17 +74,7 @@ fn levelling_stops_at_the_reserve_on_a_slope_it_cannot_level() {
 
 #[test]
 fn the_stability_part_acts_only_below_the_target_and_on_the_weak_side() {
-    let config = AntiRolloverConfig {
-        levelling: LevellingConfig {
-            enabled: false,
-            ..LevellingConfig::default()
-        },
-        anticipation: AnticipationConfig {
-            gain_m_per_g: 0.0,
-            ..AnticipationConfig::default()
-        },
-        ..AntiRolloverConfig::default()
-    };
+    let config = stability_only();
     // Both edges above 10°: nothing moves.
     let mut c = controller(config.clone());
     let obs = on_slope();
@@ -206,15 +211,7 @@ fn bad_configurations_are_named() {
     }
     let nothing = AntiRolloverConfig {
         law: Law::None,
-        levelling: LevellingConfig {
-            enabled: false,
-            ..LevellingConfig::default()
-        },
-        anticipation: AnticipationConfig {
-            gain_m_per_g: 0.0,
-            ..AnticipationConfig::default()
-        },
-        ..AntiRolloverConfig::default()
+        ..stability_only()
     };
     let problems = nothing.problems("controller");
     assert_eq!(problems.len(), 1, "{problems:?}");
