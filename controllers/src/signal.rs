@@ -34,12 +34,14 @@ impl RegulatedSignal {
         }
     }
 
+    /// Whether the signal is a stability index (the others are a frame's downhill lean).
+    pub fn is_index(self) -> bool {
+        !matches!(self, RegulatedSignal::RollFront | RegulatedSignal::RollRear)
+    }
+
     /// +1 when a falling value is the danger (indices), -1 when a growing one is (lean).
     pub fn orientation(self) -> f64 {
-        match self {
-            RegulatedSignal::RollFront | RegulatedSignal::RollRear => -1.0,
-            _ => 1.0,
-        }
+        if self.is_index() { 1.0 } else { -1.0 }
     }
 
     /// The oriented pair `(setpoint, measurement)` with `e = setpoint - measurement` positive

@@ -226,15 +226,14 @@ impl AntiRolloverController {
         reserve_m: f64,
     ) -> bool {
         let (down, up) = (obs.downhill_side(), obs.uphill_side);
-        let mut movers = vec![
+        let movers = [
             (CylinderId::new(g, down), sign),
             (CylinderId::new(g, up), -sign),
+            (CylinderId::new(LegKind::Bogie, down), -sign),
+            (CylinderId::new(LegKind::Bogie, up), sign),
         ];
-        if g == LegKind::Front {
-            movers.push((CylinderId::new(LegKind::Bogie, down), -sign));
-            movers.push((CylinderId::new(LegKind::Bogie, up), sign));
-        }
-        movers.into_iter().all(|(id, dir)| {
+        let moved = if g == LegKind::Front { 4 } else { 2 };
+        movers[..moved].iter().all(|&(id, dir)| {
             let i = id.index();
             let (lo, hi) = (obs.cylinder_min_length_m[i], obs.cylinder_max_length_m[i]);
             let room = |l: f64| if dir > 0.0 { hi - l } else { l - lo };

@@ -163,20 +163,12 @@ fn the_speed_limit_leaves_the_outer_edge_its_least_angle() {
         },
         ..AntiRolloverConfig::default()
     };
-    let mut c = controller(config);
+    let mut c = controller(config.clone());
     // Straight: no limit.
     assert_eq!(c.update(&on_slope()).speed_limit_m_s, None);
     // Turning toward uphill on a 20 m radius at 2 m/s, the downhill edge at 15°:
     // a_cap = g cos 30° (tan 15° - tan 5°) + 4/20; v = sqrt(a_cap * 20).
-    let mut c = controller(AntiRolloverConfig {
-        speed_limit: SpeedLimitConfig {
-            enabled: true,
-            gamma_min_deg: 5.0,
-            min_speed_m_s: 0.5,
-            rise_m_s2: 0.5,
-        },
-        ..AntiRolloverConfig::default()
-    });
+    let mut c = controller(config);
     let obs = Observation {
         speed_m_s: 2.0,
         turn_curvature_1_m: 0.05,

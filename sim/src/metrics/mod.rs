@@ -296,14 +296,14 @@ pub fn side_edges_rad(s: &Sample) -> (f64, f64) {
     let flat = |v: Vector3<f64>| v - n * n.dot(&v);
     let lateral = s.rear_frame.world_from_frame * Vector3::y();
     let downhill = flat(lateral) * s.downhill.sign();
-    let hull = stability::support_polygon(&points, n);
-    let force =
-        stability::effective_force(s.whole.mass_kg, &s.gravity_m_s2, &s.whole.cm_accel_m_s2);
-    let inside = centroid(&hull.iter().map(|&i| points[i]).collect::<Vec<_>>());
     let mut out = (std::f64::consts::PI, std::f64::consts::PI);
+    let hull = stability::support_polygon(&points, n);
     if hull.len() < 3 {
         return out;
     }
+    let force =
+        stability::effective_force(s.whole.mass_kg, &s.gravity_m_s2, &s.whole.cm_accel_m_s2);
+    let inside = centroid(&hull.iter().map(|&i| points[i]).collect::<Vec<_>>());
     for (a, b, e) in stability::polygon_stability(&points, &hull, &s.whole.cm_m, &force) {
         let along = flat(points[b] - points[a]);
         let mut outward = n.cross(&along);

@@ -198,6 +198,13 @@ fn track_min(value: f64, time_s: f64, min: &mut Option<f64>, at: &mut Option<f64
     smaller
 }
 
+/// Keep the least finite value.
+fn track_least(value: f64, min: &mut Option<f64>) {
+    if value.is_finite() && min.is_none_or(|m| value < m) {
+        *min = Some(value);
+    }
+}
+
 /// Keep the largest finite value; true when `value` is the new one.
 fn track_max(value: f64, max: &mut Option<f64>) -> bool {
     let larger = value.is_finite() && max.is_none_or(|m| value > m);
@@ -370,16 +377,14 @@ impl Summary {
             return;
         }
         for (&l, &(lo, hi)) in lengths_m.iter().zip(strokes_m) {
-            self.min_cylinder_length_m = Some(self.min_cylinder_length_m.map_or(l, |m| m.min(l)));
-            self.max_cylinder_length_m = Some(self.max_cylinder_length_m.map_or(l, |m| m.max(l)));
+            track_least(l, &mut self.min_cylinder_length_m);
+            track_max(l, &mut self.max_cylinder_length_m);
             if steady {
-                let r = (l - lo).min(hi - l);
-                self.min_stroke_reserve_m = Some(self.min_stroke_reserve_m.map_or(r, |m| m.min(r)));
+                track_least((l - lo).min(hi - l), &mut self.min_stroke_reserve_m);
             }
         }
         if let Some(short) = speed_shortfall_m_s {
-            let short = short.max(0.0);
-            self.speed_given_up_m_s = Some(self.speed_given_up_m_s.map_or(short, |m| m.max(short)));
+            track_max(short.max(0.0), &mut self.speed_given_up_m_s);
         }
     }
 

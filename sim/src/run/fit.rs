@@ -18,7 +18,6 @@ use chassis_model::kinematics::Kinematics;
 use chassis_model::standing::analyse_on_slope;
 use chassis_model::steering::SideSlope;
 use chassis_model::{Chassis, CylinderId, LegKind, Pose, Side, Tyre};
-use controllers::RegulatedSignal;
 use controllers::anti_rollover::Law;
 
 /// The differential offset by which the plant's gain is taken, m.
@@ -65,6 +64,23 @@ fn offset_pose(chassis: &Chassis, uphill: Side, u: f64) -> Option<Pose> {
     Some(pose)
 }
 
+/// The largest differential offset the strokes allow about the assembly pose, to the
+/// millimetre below: the least room of a downhill cylinder to extend or an uphill one to
+/// retract, over the rear and front pairs.
+fn largest_offset_m(chassis: &Chassis, uphill: Side) -> f64 {
+    let nominal = Pose::nominal(chassis);
+    let room = [LegKind::Rear, LegKind::Front]
+        .into_iter()
+        .flat_map(|kind| {
+            let m = chassis.mechanism(kind);
+            let (lo, hi) = m.stroke_limits();
+            let length = |side| m.length(nominal.swing(CylinderId::new(kind, side)));
+            [hi - length(uphill.opposite()), length(uphill) - lo]
+        })
+        .fold(f64::INFINITY, f64::min);
+    ((room + 1e-9) * 1e3).floor().max(0.0) * 1e-3
+}
+
 /// The mean roll toward the uphill side of the two frames when the pairs are offset by `u` (m):
 /// each frame's downhill wheels lowered against its uphill ones over its track, from the
 /// kinematics (every wheel staying on the ground, the small-angle rise of that side). `None` if
@@ -108,12 +124,7 @@ pub fn reach(chassis: &Chassis, slope_rad: f64, uphill: Side) -> Reach {
     let gamma_at_rest_rad = standing
         .polygon_min
         .map_or(standing.paper_axis.angle_rad, |(_, _, e)| e.angle_rad);
-    // The largest offset the strokes allow, to the millimetre.
-    let largest = (1..=200)
-        .map(|mm| f64::from(mm) * 1e-3)
-        .take_while(|&u| offset_pose(chassis, uphill, u).is_some())
-        .last()
-        .unwrap_or(0.0);
+    let largest = largest_offset_m(chassis, uphill);
     let roll = roll_for_offset(chassis, uphill, largest).unwrap_or(0.0);
     let per_m = roll_for_offset(chassis, uphill, PROBE_M).unwrap_or(0.0) / PROBE_M;
     let paper_gamma = index_at_rest.atan();
@@ -129,6 +140,12 @@ pub fn reach(chassis: &Chassis, slope_rad: f64, uphill: Side) -> Reach {
 
 /// The problems (errors) and warnings of the scenario's controller on its chassis and slope.
 pub fn controller_fit(scenario: &Scenario, chassis: &Chassis) -> (Vec<Problem>, Vec<String>) {
+    if matches!(
+        scenario.controller,
+        ControllerConfig::None {} | ControllerConfig::Fmu(_)
+    ) {
+        return (Vec::new(), Vec::new());
+    }
     let slope_deg = scenario.terrain.slope_deg();
     let r = reach(
         chassis,
@@ -139,15 +156,6 @@ pub fn controller_fit(scenario: &Scenario, chassis: &Chassis) -> (Vec<Problem>, 
     let mut problems = Vec::new();
     let mut warnings = Vec::new();
     let mut gains: Vec<(&str, f64, f64, String)> = Vec::new();
-    let index_measured = |m: RegulatedSignal| {
-        matches!(
-            m,
-            RegulatedSignal::IndexWhole
-                | RegulatedSignal::IndexFront
-                | RegulatedSignal::IndexRear
-                | RegulatedSignal::IndexMin
-        )
-    };
     let unreachable = |key: &str, target: f64| {
         format!(
             "{key}: the index target {target} is above the {:.3} the legs can reach on this \
@@ -158,10 +166,10 @@ pub fn controller_fit(scenario: &Scenario, chassis: &Chassis) -> (Vec<Problem>, 
     };
     match &scenario.controller {
         ControllerConfig::Pid(c) => {
-            if index_measured(c.measurement) && c.target > r.index_reachable {
+            if c.measurement.is_index() && c.target > r.index_reachable {
                 warnings.push(unreachable("controller.target", c.target));
             }
-            if index_measured(c.measurement) && c.output == controllers::OutputMode::RateMS {
+            if c.measurement.is_index() && c.output == controllers::OutputMode::RateMS {
                 gains.push((
                     "controller.kp",
                     c.kp,
@@ -171,7 +179,7 @@ pub fn controller_fit(scenario: &Scenario, chassis: &Chassis) -> (Vec<Problem>, 
             }
         }
         ControllerConfig::Fuzzy(c) => {
-            if index_measured(c.measurement) && c.target > r.index_reachable {
+            if c.measurement.is_index() && c.target > r.index_reachable {
                 warnings.push(unreachable("controller.target", c.target));
             }
         }
@@ -261,6 +269,17 @@ mod tests {
         assert!(r.index_per_m > 0.0, "{r:?}");
         assert!(r.index_reachable > r.index_at_rest, "{r:?}");
         assert!(r.index_reachable < 0.5, "{r:?}");
+    }
+
+    #[test]
+    fn the_largest_offset_is_the_last_millimetre_within_the_strokes() {
+        let chassis = Chassis::default_asset().unwrap();
+        for uphill in [Side::Left, Side::Right] {
+            let u = largest_offset_m(&chassis, uphill);
+            assert!(u > 0.0);
+            assert!(offset_pose(&chassis, uphill, u).is_some(), "{u}");
+            assert!(offset_pose(&chassis, uphill, u + 1e-3).is_none(), "{u}");
+        }
     }
 
     #[test]

@@ -73,8 +73,7 @@ pub(super) fn tick(
 
 /// The summary's actuator figures: cylinder lengths and reserve, the speed given up.
 fn observe_actuators(m: &Model<'_>, s: &mut State<'_>, sample: &crate::metrics::Sample, t: f64) {
-    let strokes =
-        chassis_model::CylinderId::ALL.map(|id| s.world.chassis.mechanism(id.kind).stroke_limits());
+    let strokes = s.world.strokes_m();
     let lengths = sample.cylinders.map(|c| c.length_m);
     let turn_start = match &m.scenario.manoeuvre {
         crate::scenario::Manoeuvre::DriveTurn(d) => Some(d.turn_start_s),

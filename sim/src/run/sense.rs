@@ -74,7 +74,7 @@ fn frame_state(m: &crate::metrics::Attitude, f: &FrameSample) -> FrameState {
 
 /// What the controller sees: what a real machine could measure.
 pub fn observation(w: &World<'_>, s: &Sample, m: &Metrics, control_period_s: f64) -> Observation {
-    let strokes = CylinderId::ALL.map(|id| w.chassis.mechanism(id.kind).stroke_limits());
+    let strokes = w.strokes_m();
     let (edge_gamma_downhill_rad, edge_gamma_uphill_rad) = crate::metrics::side_edges_rad(s);
     Observation {
         time_s: s.time_s,

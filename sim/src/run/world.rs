@@ -109,6 +109,15 @@ impl<'a> World<'a> {
         sense::body_pose(&self.physics, &self.vehicle, id)
     }
 
+    /// Each cylinder's stroke limits `(min, max)`, m, in [`CylinderId::ALL`] order: its
+    /// hydraulic model's.
+    pub fn strokes_m(&self) -> [(f64, f64); 6] {
+        CylinderId::ALL.map(|id| {
+            let s = self.cylinders[id.index()].spec();
+            (s.min_length_m, s.max_length_m)
+        })
+    }
+
     /// The machine's forward speed, m/s: the rear frame's velocity along its own x.
     pub fn speed_m_s(&self) -> f64 {
         let rear = self.pose(BodyId::RearFrame);

@@ -110,35 +110,25 @@ fn both_readings(w: &mut String, readings: &[(Reading, sim::metrics::Summary)]) 
     };
     for art in [30, 25] {
         for law in ["none", "pid", "fuzzy"] {
-            let printed = if law == "none" {
-                None
-            } else {
-                cell(art, false, law)
-            };
             let Some(kmh) = cell(art, true, law) else {
                 continue;
             };
-            let (what, paper) = match law {
-                "none" => (
-                    "open loop".to_owned(),
-                    if art == 30 {
-                        "rolls over"
-                    } else {
-                        "rolls over, min index ≈ −0.2"
-                    }
-                    .to_owned(),
-                ),
-                l => (
-                    format!(
-                        "structure, {} law",
-                        if l == "pid" { "PID" } else { "fuzzy" }
-                    ),
-                    format!(
-                        "{} control stays upright, min index {}",
-                        if l == "pid" { "PID" } else { "fuzzy" },
-                        reference::controlled_min_index(art).map_or("–", |r| r.said)
-                    ),
-                ),
+            let (what, paper, printed) = if law == "none" {
+                let paper = if art == 30 {
+                    "rolls over"
+                } else {
+                    "rolls over, min index ≈ −0.2"
+                };
+                // The open loop as printed is the first table's.
+                ("open loop".to_owned(), paper.to_owned(), None)
+            } else {
+                let name = if law == "pid" { "PID" } else { "fuzzy" };
+                let paper_min = reference::controlled_min_index(art).map_or("–", |r| r.said);
+                (
+                    format!("structure, {name} law"),
+                    format!("{name} control stays upright, min index {paper_min}"),
+                    cell(art, false, law),
+                )
             };
             let printed = printed.unwrap_or_else(|| "see the table above".to_owned());
             let _ = writeln!(w, "| {art}°, {what} | {paper} | {printed} | {kmh} |");
