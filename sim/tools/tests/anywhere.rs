@@ -247,6 +247,13 @@ fn the_paper_report_is_written_to_paper_report_here() {
     let o = chassis_sim(&dir, &["report", "paper"]);
     ok(&o, "report paper");
     assert!(dir.join("work/paper-report/README.md").is_file());
+    // The repository's copy is this report of the shipped cases, regenerated whenever they change.
+    let read = |p: &Path| std::fs::read_to_string(p).expect("a report");
+    assert_eq!(
+        read(&dir.join("work/paper-report/README.md")),
+        read(&chassis_tests::repo("docs/paper/README.md")),
+        "docs/paper is stale: run `chassis-sim report paper --out docs/paper`"
+    );
     let err = stderr(&o);
     // The report runs every case of scenarios/paper: the paper's, and the readings of its speeds.
     let cases = std::fs::read_dir(chassis_tests::repo("scenarios/paper"))
