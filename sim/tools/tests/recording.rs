@@ -5,6 +5,7 @@ use chassis_model::{BodyId, Chassis};
 use sim::run::Prepared;
 use sim::scenario::Scenario;
 use sim_tools::visual::readback::Recording;
+use sim_tools::visual::sdk as rerun;
 use sim_tools::visual::{Targets, paths, recording_id, run_recorded};
 use std::path::{Path, PathBuf};
 

@@ -11,6 +11,7 @@
 //! slope's fall line and the machine's roll are seen edge-on.
 
 use super::paths;
+use super::sdk as rerun;
 use super::series::{STABILITY_ANGLE, SeriesGroup};
 use rerun::RecordingStream;
 use rerun::blueprint::components::{Corner2D, PanelState};

@@ -38,9 +38,11 @@ mod overlay;
 pub mod paths;
 pub mod readback;
 mod scene;
+pub mod sdk;
 pub mod series;
 mod shapes;
 
+use self::sdk as rerun;
 use chassis_model::{Chassis, CylinderId};
 use rerun::RecordingStream;
 use rerun::sink::LogSink;

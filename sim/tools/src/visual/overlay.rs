@@ -3,6 +3,7 @@
 //! document on the timeline (so it reads what the scene shows at the time cursor).
 
 use super::paths;
+use super::sdk as rerun;
 use super::series::stability_angle_deg;
 use chassis_model::Tyre;
 use rerun::RecordingStream;

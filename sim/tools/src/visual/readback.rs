@@ -2,6 +2,7 @@
 //! For tests and checks; the viewer is the way to look at one.
 
 use super::paths;
+use super::sdk as rerun;
 use rerun::external::arrow::array::Array as _;
 use rerun::external::re_log_encoding::DecoderApp;
 use rerun::external::re_log_types::{LogMsg, StoreKind};

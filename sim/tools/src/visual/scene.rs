@@ -4,6 +4,7 @@
 //! small fraction of a row-by-row log.
 
 use super::paths;
+use super::sdk as rerun;
 use super::shapes::{TYRE_COLOUR, arr, patch_offset, quat, varr};
 use chassis_model::stability;
 use chassis_model::{BodyId, Chassis, CylinderId, CylinderRatings, Tyre};

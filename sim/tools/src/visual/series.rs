@@ -5,6 +5,7 @@
 //! zero. Series are coloured by frame: the front frame's in blues, the rear's in oranges.
 
 use super::paths;
+use super::sdk as rerun;
 use rerun::RecordingStream;
 
 /// A plot: an entity under [`paths::PLOTS`] holding one series per column.

@@ -7,6 +7,7 @@
 //! capsules as long as the cylinder's retracted length (where the model puts their masses).
 
 use super::paths;
+use super::sdk as rerun;
 use chassis_model::{BodyId, Chassis, CylinderId, Kinematics, Pose, Tyre};
 use nalgebra::{Point3, UnitQuaternion, Vector3};
 use rerun::RecordingStream;
