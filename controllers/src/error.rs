@@ -18,6 +18,13 @@ pub enum ControllerError {
     /// The FMU could not be opened or does not fit the mapping; the error names the FMU.
     #[error(transparent)]
     Fmu(#[from] FmuError),
+    /// `type = "fmu"` in a build without the FMU loader (the cargo feature `fmu`).
+    #[error(
+        "type = \"fmu\": this chassis-sim was built without the FMU loader (the cargo feature \
+         `fmu`, off by default because building it needs libclang); build it with \
+         `cargo build --release --bin chassis-sim --features fmu` (see the README's FMU section)"
+    )]
+    FmuNotBuilt,
 }
 
 impl ControllerError {
@@ -25,7 +32,9 @@ impl ControllerError {
     pub fn problems(&self) -> &[Problem] {
         match self {
             ControllerError::Invalid(p) => p,
-            ControllerError::RuleBase(_) | ControllerError::Fmu(_) => &[],
+            ControllerError::RuleBase(_)
+            | ControllerError::Fmu(_)
+            | ControllerError::FmuNotBuilt => &[],
         }
     }
 }

@@ -90,7 +90,9 @@ pub use boundary::{
 };
 pub use config::ControllerConfig;
 pub use error::{ControllerError, Problem};
-pub use fmu::{FmuConfig, FmuController, FmuError};
+#[cfg(feature = "fmu")]
+pub use fmu::FmuController;
+pub use fmu::{FmuConfig, FmuError};
 pub use fuzzy::{Fis, FisError};
 pub use fuzzy_controller::{
     Drive, FuzzyConfig, FuzzyController, FuzzyInput, FuzzyOutput, FuzzySignal,

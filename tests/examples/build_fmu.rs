@@ -2,8 +2,8 @@
 //! the example scenarios look for them:
 //!
 //! ```text
-//! cargo run -p chassis_tests --example build_fmu            # every model
-//! cargo run -p chassis_tests --example build_fmu -- pid     # one
+//! cargo run -p chassis_tests --features fmu --example build_fmu            # every model
+//! cargo run -p chassis_tests --features fmu --example build_fmu -- pid     # one
 //! ```
 
 use chassis_tests::fmu;

@@ -2,6 +2,7 @@
 //! a scenario run headless into a folder, and its time series read back; [`fmu`] builds the
 //! controller FMUs of `assets/fmu/` from C for the tests and the examples.
 
+#[cfg(feature = "fmu")]
 pub mod fmu;
 pub mod mutate;
 

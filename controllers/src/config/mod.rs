@@ -3,7 +3,7 @@
 use crate::Controller;
 use crate::anti_rollover::{AntiRolloverConfig, AntiRolloverController, Law};
 use crate::error::{ControllerError, Problem};
-use crate::fmu::{FmuConfig, FmuController};
+use crate::fmu::FmuConfig;
 use crate::fuzzy::Fis;
 use crate::fuzzy_controller::{FuzzyConfig, FuzzyController};
 use crate::none::NoControl;
@@ -65,7 +65,10 @@ impl ControllerConfig {
                 let fis = Fis::load(base_dir.join(&c.rule_base))?;
                 Box::new(FuzzyController::new(c.clone(), fis)?)
             }
-            ControllerConfig::Fmu(c) => Box::new(FmuController::open(c, base_dir)?),
+            #[cfg(feature = "fmu")]
+            ControllerConfig::Fmu(c) => Box::new(crate::fmu::FmuController::open(c, base_dir)?),
+            #[cfg(not(feature = "fmu"))]
+            ControllerConfig::Fmu(_) => return Err(ControllerError::FmuNotBuilt),
             ControllerConfig::AntiRollover(c) => {
                 let fis = match c.law {
                     Law::Fuzzy => Some(Fis::load(base_dir.join(&c.fuzzy.rule_base))?),

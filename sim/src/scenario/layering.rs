@@ -601,8 +601,12 @@ impl<'de> serde::Deserializer<'de> for FieldNames<'_> {
     }
 }
 
-/// Make a path from the file absolute, relative to the scenario's directory.
+/// Make a path from the file absolute, relative to the scenario's directory. An empty path is
+/// refused: joined to the directory it would name the directory itself.
 pub(crate) fn resolve_path(path: &Path, base_dir: &Path) -> Result<PathBuf, String> {
+    if path.as_os_str().is_empty() {
+        return Err("empty: name a file, relative to the scenario file's folder".to_owned());
+    }
     std::path::absolute(base_dir.join(path))
         .map_err(|e| format!("cannot make `{}` absolute: {e}", path.display()))
 }

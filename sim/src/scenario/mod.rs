@@ -229,7 +229,9 @@ impl Scenario {
                 Err(m) => problems.push(Problem::new("controller.fuzzy.rule_base", m)),
             }
         }
-        if let ControllerConfig::Fmu(f) = &mut self.controller {
+        if let ControllerConfig::Fmu(f) = &mut self.controller
+            && !f.fmu.as_os_str().is_empty()
+        {
             match layering::resolve_path(&f.fmu, base_dir) {
                 Ok(p) => f.fmu = p,
                 Err(m) => problems.push(Problem::new("controller.fmu", m)),

@@ -604,8 +604,40 @@ fn a_bad_sweep_file_exits_2_naming_file_and_key() {
     assert!(!out.exists(), "nothing written for a sweep that cannot run");
 }
 
+/// In a build without the FMU loader, the example FMU scenario is bad input before any step:
+/// exit 2 naming the scenario file, the key, the feature and the command that builds it, and
+/// nothing written.
+#[cfg(not(feature = "fmu"))]
+#[test]
+fn an_fmu_scenario_without_the_fmu_loader_exits_2_naming_the_feature_and_the_build() {
+    let scenario = repo("scenarios/examples/drive_turn_fmu_pid.toml");
+    let out = std::env::temp_dir().join(format!("cli_fmu_not_built_{}", std::process::id()));
+    let out_arg = out.to_string_lossy().into_owned();
+    {
+        let args = ["run", &scenario, "--out", &out_arg];
+        let o = chassis_sim(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        let e = stderr(&o);
+        for part in [
+            "drive_turn_fmu_pid.toml",
+            "[controller]",
+            "type = \"fmu\"",
+            "the cargo feature `fmu`",
+            "cargo build --release --bin chassis-sim --features fmu",
+        ] {
+            assert!(e.contains(part), "{args:?}: `{part}` missing from: {e}");
+        }
+        assert!(!e.contains("panicked"), "{e}");
+        assert!(
+            !out.exists(),
+            "{args:?}: nothing written for a run that cannot start"
+        );
+    }
+}
+
 /// A scenario whose FMU is not there (the example before its FMU is built, here pointed at a
 /// file that does not exist) exits 2 naming the scenario file, the FMU and the problem.
+#[cfg(feature = "fmu")]
 #[test]
 fn a_missing_controller_fmu_exits_2_naming_the_scenario_and_the_fmu() {
     let scenario = repo("scenarios/examples/drive_turn_fmu_pid.toml");
