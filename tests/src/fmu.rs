@@ -77,6 +77,27 @@ pub fn pack(out: &Path, entries: &[(String, Vec<u8>)]) -> Result<(), String> {
     Ok(())
 }
 
+/// As [`pack`], with a symbolic link entry `link` (to `/etc/passwd`) after the others: an
+/// archive an FMU may not be.
+pub fn pack_with_link(out: &Path, entries: &[(String, Vec<u8>)], link: &str) -> Result<(), String> {
+    pack(out, entries)?;
+    let fail = |e: &dyn std::fmt::Display| format!("{}: {e}", out.display());
+    let file = std::fs::OpenOptions::new()
+        .read(true)
+        .write(true)
+        .open(out)
+        .map_err(|e| fail(&e))?;
+    let mut zip = zip::ZipWriter::new_append(file).map_err(|e| fail(&e))?;
+    zip.add_symlink(
+        link,
+        "/etc/passwd",
+        zip::write::SimpleFileOptions::default(),
+    )
+    .map_err(|e| fail(&e))?;
+    zip.finish().map_err(|e| fail(&e))?;
+    Ok(())
+}
+
 /// Builds the FMU of the model folder `model_dir` (its name is the model identifier; it holds
 /// `model.c` and `modelDescription.xml`) into `out_dir`, and returns the `.fmu`'s path.
 pub fn build(model_dir: &Path, out_dir: &Path) -> Result<PathBuf, String> {

@@ -95,10 +95,51 @@ fn check_reader<R: std::io::Read + std::io::Seek>(
         }
         Err(e) => return Err(refuse(format!("{MODEL_DESCRIPTION} cannot be read: {e}"))),
     };
-    if let Some(problem) = xml_problem(&xml) {
+    if let Some(problem) = xml_problem(&xml).or_else(|| fmi3_variable_unit(&xml)) {
         return Err(refuse(format!("{MODEL_DESCRIPTION}: {problem}")));
     }
     Ok(xml)
+}
+
+/// An FMI 3.0 float variable with a `unit` attribute of its own, which the FMI 3.0 standard
+/// allows but the FMI crate's reader refuses without naming the variable: named here, with its
+/// line and what to write instead.
+fn fmi3_variable_unit(xml: &str) -> Option<String> {
+    use xmlparser::{ElementEnd, Token};
+    let mut fmi3 = false;
+    let mut element = "";
+    let mut start = 0;
+    let (mut name, mut unit): (Option<&str>, Option<&str>) = (None, None);
+    for token in xmlparser::Tokenizer::from(xml) {
+        match token.ok()? {
+            Token::ElementStart { local, span, .. } => {
+                element = local.as_str();
+                start = span.start();
+                (name, unit) = (None, None);
+            }
+            Token::Attribute { local, value, .. } => match (element, local.as_str()) {
+                ("fmiModelDescription", "fmiVersion") => fmi3 = value.as_str().starts_with('3'),
+                ("Float32" | "Float64", "name") => name = Some(value.as_str()),
+                ("Float32" | "Float64", "unit") => unit = Some(value.as_str()),
+                _ => {}
+            },
+            Token::ElementEnd {
+                end: ElementEnd::Open | ElementEnd::Empty,
+                ..
+            } if fmi3 && unit.is_some() => {
+                let (line, _) = line_column(xml, start);
+                return Some(format!(
+                    "line {line}: variable `{}` declares its unit (`unit=\"{}\"`) on itself, \
+                     which this loader cannot read in FMI 3.0: declare a `Float64Type` with that \
+                     unit and name it in the variable's `declaredType`",
+                    name.unwrap_or("(no name)"),
+                    unit.unwrap_or_default()
+                ));
+            }
+            _ => {}
+        }
+    }
+    None
 }
 
 /// What makes `xml` unreadable, with its line and column: not well-formed, or a reference to
@@ -247,12 +288,27 @@ mod tests {
         let xml = "<a>\n  <b x=\"1 &amp; 2\" y=\"&bogus;\"/>\n</a>";
         let p = xml_problem(xml).unwrap_or_default();
         assert!(
-            p.contains("line 2, column 21") && p.contains("`&bogus;`"),
+            p.contains("line 2, column 23") && p.contains("`&bogus;`"),
             "{p}"
         );
         assert_eq!(xml_problem("<a t=\"&#x41;&#66;&lt;\">&gt;</a>"), None);
         let p = xml_problem("<a>&#xD800;</a>").unwrap_or_default();
         assert!(p.contains("line 1, column 4"), "{p}");
+    }
+
+    #[test]
+    fn an_fmi3_variable_with_its_own_unit_is_named() {
+        let xml = "<fmiModelDescription fmiVersion=\"3.0\">\n<ModelVariables>\n\
+                   <Float64 name=\"u\" valueReference=\"1\"/>\n\
+                   <Float64 name=\"lean\" valueReference=\"2\" unit=\"rad\"/>\n\
+                   </ModelVariables></fmiModelDescription>";
+        let p = fmi3_variable_unit(xml).unwrap_or_default();
+        assert!(
+            p.contains("line 4: variable `lean`") && p.contains("`unit=\"rad\"`"),
+            "{p}"
+        );
+        let fmi2 = xml.replace("3.0", "2.0");
+        assert_eq!(fmi3_variable_unit(&fmi2), None, "FMI 2.0 units are read");
     }
 
     #[test]
