@@ -131,7 +131,8 @@ fn mass_properties(
 }
 
 /// Build the machine at a pose, with its rear frame at `world_from_rear`. Gravity, ground and
-/// stepping are the caller's.
+/// stepping are the caller's. The engine's handles follow the order of insertion, so the stages
+/// insert in a fixed order: bodies, colliders, then joints from the waist out to the wheels.
 pub fn build_vehicle(
     world: &mut PhysicsWorld,
     chassis: &Chassis,
@@ -139,26 +140,63 @@ pub fn build_vehicle(
     world_from_rear: &Isometry3<f64>,
     model: &ContactModel,
 ) -> Vehicle {
-    let k = Kinematics::new(chassis);
-    let config = k.configuration(pose);
-    let bodies: Vec<(BodyId, RigidBodyHandle)> = BodyId::rigid()
+    let kinematics = Kinematics::new(chassis);
+    let config = kinematics.configuration(pose);
+    let bodies = insert_bodies(world, chassis, &kinematics, &config, world_from_rear);
+    let frame_colliders = insert_frame_colliders(world, chassis, &bodies);
+    let wheel_colliders = insert_tyres(world, chassis, &bodies);
+    let waist = world.impulse_joints.insert(
+        find_body(&bodies, BodyId::RearFrame),
+        find_body(&bodies, BodyId::FrontFrame),
+        waist_joint(chassis, model),
+        true,
+    );
+    let hinges = insert_leg_hinges(world, chassis, &config, &bodies);
+    let wheels = insert_wheel_joints(world, &config, model, &bodies);
+    Vehicle {
+        waist_ranges_rad: waist_ranges_rad(chassis),
+        bodies,
+        wheel_colliders,
+        frame_colliders,
+        waist,
+        hinges,
+        cylinder_mounts: cylinder_mounts(&kinematics, &config, pose),
+        wheels,
+    }
+}
+
+/// Every rigid body, placed by the kinematics at `config` with the rear frame at
+/// `world_from_rear`, carrying its share of the cylinders' masses.
+fn insert_bodies(
+    world: &mut PhysicsWorld,
+    chassis: &Chassis,
+    kinematics: &Kinematics<'_>,
+    config: &chassis_model::Configuration,
+    world_from_rear: &Isometry3<f64>,
+) -> Vec<(BodyId, RigidBodyHandle)> {
+    BodyId::rigid()
         .into_iter()
         .map(|id| {
             let mut b = RigidBodyBuilder::dynamic()
                 .pose(convert::pose(&(world_from_rear * config.body(id))))
-                .additional_mass_properties(mass_properties(&k, chassis, &config, id))
+                .additional_mass_properties(mass_properties(kinematics, chassis, config, id))
                 .can_sleep(false);
             if matches!(id, BodyId::Wheel(_)) {
                 b = b.allow_fast_rotation(true);
             }
             (id, world.bodies.insert(b))
         })
-        .collect();
-    let handle = |id: BodyId| find_body(&bodies, id);
-    let local = |id: BodyId, p: Point3<f64>| convert::point(&(config.body(id).inverse() * p));
+        .collect()
+}
 
+/// The rear and front frames' boxes, which touch the ground only in a rollover.
+fn insert_frame_colliders(
+    world: &mut PhysicsWorld,
+    chassis: &Chassis,
+    bodies: &[(BodyId, RigidBodyHandle)],
+) -> [ColliderHandle; 2] {
     let d = chassis.description();
-    let frame_colliders = [BodyId::RearFrame, BodyId::FrontFrame].map(|id| {
+    [BodyId::RearFrame, BodyId::FrontFrame].map(|id| {
         let f = if id == BodyId::RearFrame {
             &d.rear_frame
         } else {
@@ -171,109 +209,145 @@ pub fn build_vehicle(
             .collision_groups(vehicle_groups());
         world
             .colliders
-            .insert_with_parent(c, handle(id), &mut world.bodies)
-    });
-    let wheel_colliders = Tyre::ALL.map(|t| {
+            .insert_with_parent(c, find_body(bodies, id), &mut world.bodies)
+    })
+}
+
+/// The tyres: a ball on each wheel with the tyre's friction and no bounce.
+fn insert_tyres(
+    world: &mut PhysicsWorld,
+    chassis: &Chassis,
+    bodies: &[(BodyId, RigidBodyHandle)],
+) -> [ColliderHandle; 6] {
+    let d = chassis.description();
+    Tyre::ALL.map(|t| {
         let c = ColliderBuilder::ball(chassis.wheel_radius() as f32)
             .density(0.0)
             .friction(d.wheel.friction as f32)
             .friction_combine_rule(CoefficientCombineRule::Min)
             .restitution(0.0)
             .collision_groups(vehicle_groups());
-        world
-            .colliders
-            .insert_with_parent(c, handle(BodyId::Wheel(t)), &mut world.bodies)
-    });
+        world.colliders.insert_with_parent(
+            c,
+            find_body(bodies, BodyId::Wheel(t)),
+            &mut world.bodies,
+        )
+    })
+}
 
-    let waist = world.impulse_joints.insert(
-        handle(BodyId::RearFrame),
-        handle(BodyId::FrontFrame),
-        waist_joint(chassis, model),
-        true,
-    );
-
-    let hinges = CylinderId::ALL.map(|id| {
+/// Each leg's hinge on its parent, limited to the swing range (the cylinder's stroke ends).
+fn insert_leg_hinges(
+    world: &mut PhysicsWorld,
+    chassis: &Chassis,
+    config: &chassis_model::Configuration,
+    bodies: &[(BodyId, RigidBodyHandle)],
+) -> [ImpulseJointHandle; 6] {
+    CylinderId::ALL.map(|id| {
         let parent = Kinematics::cylinder_parent(id);
         let hinge = config.body(BodyId::Leg(id)) * Point3::origin();
-        let m = chassis.mechanism(id.kind);
+        let mechanism = chassis.mechanism(id.kind);
         let axis = Kinematics::hinge_axis(id);
         let joint = RevoluteJointBuilder::new(convert::vec(&axis))
-            .local_anchor1(local(parent, hinge))
+            .local_anchor1(convert::point(&(config.body(parent).inverse() * hinge)))
             .local_anchor2(Vector::ZERO)
-            .limits([m.swing_min_rad as f32, m.swing_max_rad as f32])
+            .limits([
+                mechanism.swing_min_rad as f32,
+                mechanism.swing_max_rad as f32,
+            ])
             .contacts_enabled(false);
-        world
-            .impulse_joints
-            .insert(handle(parent), handle(BodyId::Leg(id)), joint, true)
-    });
+        world.impulse_joints.insert(
+            find_body(bodies, parent),
+            find_body(bodies, BodyId::Leg(id)),
+            joint,
+            true,
+        )
+    })
+}
 
-    let wheels = Tyre::ALL.map(|t| {
+/// Each tyre's joint on its carrier: spin about the axle (AngY, the drive motor) and a radial
+/// spring along the frame's downward normal (LinX, the tyre's compliance); the rest locked.
+fn insert_wheel_joints(
+    world: &mut PhysicsWorld,
+    config: &chassis_model::Configuration,
+    model: &ContactModel,
+    bodies: &[(BodyId, RigidBodyHandle)],
+) -> [ImpulseJointHandle; 6] {
+    Tyre::ALL.map(|t| {
         let carrier = BodyId::Leg(Kinematics::wheel_carrier(t));
-        let centre = config.wheel_centres[t.index()];
-        // The tyre's joint: spin about the axle (AngY, the drive motor) and a radial spring
-        // along the frame's downward normal (LinX, the tyre's compliance); the rest locked.
-        let frame = if t.frame() == chassis_model::FrameId::Rear {
-            BodyId::RearFrame
-        } else {
-            BodyId::FrontFrame
-        };
-        let down = config.body(carrier).rotation.inverse()
-            * (config.body(frame).rotation * -nalgebra::Vector3::z());
-        let axle = nalgebra::Vector3::y();
-        let basis = nalgebra::Rotation3::from_basis_unchecked(&[down, axle, down.cross(&axle)]);
-        let joint_rot = nalgebra::UnitQuaternion::from_rotation_matrix(&basis);
-        let frame1 = Isometry3::from_parts(
-            nalgebra::Translation3::from((config.body(carrier).inverse() * centre).coords),
-            joint_rot,
-        );
-        let frame2 = Isometry3::from_parts(nalgebra::Translation3::identity(), joint_rot);
-        let joint = GenericJointBuilder::new(
-            JointAxesMask::LIN_Y
-                | JointAxesMask::LIN_Z
-                | JointAxesMask::ANG_X
-                | JointAxesMask::ANG_Z,
+        let joint = wheel_joint(config, model, t, carrier);
+        world.impulse_joints.insert(
+            find_body(bodies, carrier),
+            find_body(bodies, BodyId::Wheel(t)),
+            joint,
+            true,
         )
-        .local_frame1(convert::pose(&frame1))
-        .local_frame2(convert::pose(&frame2))
-        .limits(JointAxis::LinX, [-model.tyre_travel_m, model.tyre_travel_m])
-        .motor_model(JointAxis::LinX, MotorModel::ForceBased)
-        .motor_position(
-            JointAxis::LinX,
-            0.0,
-            model.tyre_stiffness_n_m,
-            model.tyre_damping_n_s_m,
-        )
-        .contacts_enabled(false)
-        .build();
-        world
-            .impulse_joints
-            .insert(handle(carrier), handle(BodyId::Wheel(t)), joint, true)
-    });
+    })
+}
 
-    let cylinder_mounts = CylinderId::ALL.map(|id| {
-        let (b, c) = k.cylinder_ends(id, pose);
+/// Tyre `t`'s joint in its `carrier`'s frame: its x axis the frame's downward normal, its y
+/// axis the axle.
+fn wheel_joint(
+    config: &chassis_model::Configuration,
+    model: &ContactModel,
+    t: Tyre,
+    carrier: BodyId,
+) -> GenericJoint {
+    let centre = config.wheel_centres[t.index()];
+    let frame = if t.frame() == chassis_model::FrameId::Rear {
+        BodyId::RearFrame
+    } else {
+        BodyId::FrontFrame
+    };
+    let down = config.body(carrier).rotation.inverse()
+        * (config.body(frame).rotation * -nalgebra::Vector3::z());
+    let axle = nalgebra::Vector3::y();
+    let basis = nalgebra::Rotation3::from_basis_unchecked(&[down, axle, down.cross(&axle)]);
+    let joint_rot = nalgebra::UnitQuaternion::from_rotation_matrix(&basis);
+    let frame1 = Isometry3::from_parts(
+        nalgebra::Translation3::from((config.body(carrier).inverse() * centre).coords),
+        joint_rot,
+    );
+    let frame2 = Isometry3::from_parts(nalgebra::Translation3::identity(), joint_rot);
+    GenericJointBuilder::new(
+        JointAxesMask::LIN_Y | JointAxesMask::LIN_Z | JointAxesMask::ANG_X | JointAxesMask::ANG_Z,
+    )
+    .local_frame1(convert::pose(&frame1))
+    .local_frame2(convert::pose(&frame2))
+    .limits(JointAxis::LinX, [-model.tyre_travel_m, model.tyre_travel_m])
+    .motor_model(JointAxis::LinX, MotorModel::ForceBased)
+    .motor_position(
+        JointAxis::LinX,
+        0.0,
+        model.tyre_stiffness_n_m,
+        model.tyre_damping_n_s_m,
+    )
+    .contacts_enabled(false)
+    .build()
+}
+
+/// Each cylinder's base B in its parent's frame and rod end C in its leg's frame.
+fn cylinder_mounts(
+    kinematics: &Kinematics<'_>,
+    config: &chassis_model::Configuration,
+    pose: &Pose,
+) -> [(Point3<f64>, Point3<f64>); 6] {
+    CylinderId::ALL.map(|id| {
+        let (b, c) = kinematics.cylinder_ends(id, pose);
         let parent = config.body(Kinematics::cylinder_parent(id));
         let leg = config.body(BodyId::Leg(id));
         (parent.inverse() * b, leg.inverse() * c)
-    });
+    })
+}
 
-    let waist_ranges_rad = chassis.waist_axes().map(|a| match a {
+/// The waist's yaw, pitch and roll ranges in radians; `None` for a locked axis.
+fn waist_ranges_rad(chassis: &Chassis) -> [Option<[f64; 2]>; 3] {
+    chassis.waist_axes().map(|a| match a {
         WaistAxis::Locked => None,
         other => {
             let (lo, hi) = other.range_deg();
             Some([lo.to_radians(), hi.to_radians()])
         }
-    });
-    Vehicle {
-        waist_ranges_rad,
-        bodies,
-        wheel_colliders,
-        frame_colliders,
-        waist,
-        hinges,
-        cylinder_mounts,
-        wheels,
-    }
+    })
 }
 
 /// The waist: linear axes locked; each rotation as the description says.
