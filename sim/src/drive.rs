@@ -27,9 +27,9 @@
 //! is a spring-mass pair (about 3 Hz), damped only by what the oil loses.
 //!
 //! ```
-//! use sim::drive::{Drive, DriveSpec};
+//! use sim::drive::{DriveSpec, HydrostaticDrive};
 //! let spec = DriveSpec::shipped(0.26);
-//! let mut drive = Drive::new(spec).expect("valid");
+//! let mut drive = HydrostaticDrive::new(spec).expect("valid");
 //! // Standing still with the machine asked to move: the pump fills the lines, pressure rises.
 //! let torques = drive.step(Some(1.0), 0.0, &[0.0; 6], 0.0025);
 //! assert!(torques.iter().all(|&t| t > 0.0));
@@ -161,14 +161,14 @@ pub struct DriveState {
     pub speed_error_m: f64,
 }
 
-/// The drive: its spec and its state.
+/// The hydrostatic drive: its spec and its state.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Drive {
+pub struct HydrostaticDrive {
     spec: DriveSpec,
     state: DriveState,
 }
 
-impl Drive {
+impl HydrostaticDrive {
     pub fn new(spec: DriveSpec) -> Result<Self, DriveSpecError> {
         spec.validate()?;
         Ok(Self {
@@ -259,13 +259,13 @@ mod tests {
 
     const DT: f64 = 0.0025;
 
-    fn drive() -> Drive {
-        Drive::new(DriveSpec::shipped(0.26)).expect("valid")
+    fn drive() -> HydrostaticDrive {
+        HydrostaticDrive::new(DriveSpec::shipped(0.26)).expect("valid")
     }
 
     /// A machine of inertia `j` per wheel (kg·m², the machine's mass reflected to its six
     /// axles) rolling without slip: every wheel at the machine's speed.
-    fn roll(d: &mut Drive, target: Option<f64>, v0: f64, seconds: f64, j: f64) -> f64 {
+    fn roll(d: &mut HydrostaticDrive, target: Option<f64>, v0: f64, seconds: f64, j: f64) -> f64 {
         let r = d.spec().wheel_radius_m;
         let mut v = v0;
         for _ in 0..(seconds / DT).round() as usize {
@@ -374,6 +374,6 @@ mod tests {
         s.leakage_m3_s_pa = -1.0;
         let err = s.validate().expect_err("invalid");
         assert_eq!(err.problems.len(), 2, "{err}");
-        assert!(Drive::new(s).is_err());
+        assert!(HydrostaticDrive::new(s).is_err());
     }
 }

@@ -111,7 +111,7 @@ fn a_machine_that_falls_off_the_ground_stops_the_run_as_failed() {
     assert_eq!(summary.status, sim::metrics::Status::Failed);
     let why = summary.failure.clone().unwrap_or_default();
     assert!(
-        why.contains("fell through the ground") && why.contains("outside the ground's extent"),
+        why.contains("fell off the ground's edge") && why.contains("outside the ground's extent"),
         "{why}"
     );
     // Stopped within a second or two of leaving the 5 m half-length, not at the end.

@@ -7,8 +7,8 @@
 use super::world::World;
 use super::{Model, State};
 use crate::scenario::{Manoeuvre, Scenario};
-use crate::vehicle::actuate::{Brake, HingeSpring};
-use crate::vehicle::{ContactModel, actuate, convert, sense};
+use crate::vehicle::inputs::{Brake, HingeSpring};
+use crate::vehicle::{ContactModel, convert, inputs, readout};
 use chassis_model::{CylinderId, Tyre};
 use controllers::Command;
 use nalgebra::{UnitQuaternion, Vector3};
@@ -34,62 +34,62 @@ pub(super) struct Targets {
 }
 
 /// This step's targets, then every actuator.
-pub(super) fn actuate(m: &Model<'_>, s: &mut State<'_>, t: f64) {
-    s.targets = targets(m.scenario, &s.world, t, &s.command);
-    let speed_m_s = (!m.scenario.brakes_applied(t)).then_some(s.targets.speed_m_s);
+pub(super) fn actuate(model: &Model<'_>, state: &mut State<'_>, t: f64) {
+    state.targets = targets(model.scenario, &state.world, t, &state.command);
+    let speed_m_s = (!model.scenario.brakes_applied(t)).then_some(state.targets.speed_m_s);
     let Targets {
         articulation_rad,
         tilt_rad,
         ..
-    } = s.targets;
+    } = state.targets;
     apply(
-        m,
-        &mut s.world,
+        model,
+        &mut state.world,
         tilt_rad,
         speed_m_s,
         articulation_rad,
-        &s.command,
+        &state.command,
     );
 }
 
 /// Gravity for the table's tilt, the drive set for `speed_m_s` (braked with `None`), the
 /// steering at `articulation_rad` and the cylinders under `command`.
 pub(super) fn apply(
-    m: &Model<'_>,
-    w: &mut World<'_>,
+    model: &Model<'_>,
+    world: &mut World<'_>,
     tilt_rad: f64,
     speed_m_s: Option<f64>,
     articulation_rad: f64,
     command: &Command,
 ) {
-    w.set_gravity_tilt(tilt_rad);
-    w.drive_wheels(&m.contact, speed_m_s, m.clock.dt);
-    actuate::set_articulation(
-        &mut w.physics,
-        &w.vehicle,
-        &m.contact,
-        &w.joints,
+    world.set_gravity_tilt(tilt_rad);
+    world.drive_wheels(&model.contact, speed_m_s, model.clock.dt);
+    inputs::set_articulation(
+        &mut world.physics,
+        &world.vehicle,
+        &model.contact,
+        &world.joints,
         articulation_rad,
     );
-    w.actuate_cylinders(command, m.clock.dt);
+    world.actuate_cylinders(command, model.clock.dt);
 }
 
 /// The manoeuvre's targets at time t, after the controller's speed limit.
-fn targets(scenario: &Scenario, w: &World<'_>, t: f64, command: &Command) -> Targets {
+fn targets(scenario: &Scenario, world: &World<'_>, t: f64, command: &Command) -> Targets {
     let mut speed = scenario.target_speed_m_s(t);
     if let Some(limit) = command.speed_limit_m_s {
         speed = speed.min(limit.max(0.0));
     }
     let mut art = scenario.target_articulation_rad(t);
-    if let Manoeuvre::DriveTurn(m) = &scenario.manoeuvre
-        && t < m.turn_start_s
+    if let Manoeuvre::DriveTurn(turn) = &scenario.manoeuvre
+        && t < turn.turn_start_s
     {
-        art += contour_hold_rad(w);
+        art += contour_hold_rad(world);
     }
     Targets {
         speed_m_s: speed,
         articulation_rad: art,
-        tilt_rad: scenario.ground_tilt_rad(t) - w.terrain.slope_rad(),
+        tilt_rad: scenario.ground_tilt_rad(t) - world.terrain.slope_rad(),
     }
 }
 
@@ -97,10 +97,10 @@ fn targets(scenario: &Scenario, w: &World<'_>, t: f64, command: &Command) -> Tar
 /// rear frame's heading in the slope plane wanders, as a driver on the slope would. Without it
 /// any asymmetry (the cylinders levelling the frames, for one) steers the machine up or down
 /// the slope before the manoeuvre starts.
-fn contour_hold_rad(w: &World<'_>) -> f64 {
-    let rear = w.pose(chassis_model::BodyId::RearFrame);
+fn contour_hold_rad(world: &World<'_>) -> f64 {
+    let rear = world.pose(chassis_model::BodyId::RearFrame);
     let forward = rear.rotation * Vector3::x();
-    let left_in_plane = w.terrain.ground_frame() * Vector3::y();
+    let left_in_plane = world.terrain.ground_frame() * Vector3::y();
     let heading = forward.dot(&left_in_plane).atan2(forward.x);
     (-CONTOUR_GAIN * heading).clamp(-CONTOUR_MAX_RAD, CONTOUR_MAX_RAD)
 }
@@ -124,11 +124,11 @@ impl World<'_> {
     /// the spin angle where it stopped.
     pub fn drive_wheels(&mut self, model: &ContactModel, target_speed_m_s: Option<f64>, dt: f64) {
         let spins =
-            Tyre::ALL.map(|t| sense::wheel_spin_rate_rad_s(&self.physics, &self.vehicle, t));
+            Tyre::ALL.map(|t| readout::wheel_spin_rate_rad_s(&self.physics, &self.vehicle, t));
         let torques = self
             .drive
             .step(target_speed_m_s, self.speed_m_s(), &spins, dt);
-        actuate::set_wheel_torques(&mut self.physics, &self.vehicle, &torques);
+        inputs::set_wheel_torques(&mut self.physics, &self.vehicle, &torques);
         for t in Tyre::ALL {
             let i = t.index();
             let before = self.brakes[i];
@@ -136,12 +136,12 @@ impl World<'_> {
                 (Some(_), _) => Brake::Released,
                 (None, Brake::Holding(at)) => Brake::Holding(at),
                 (None, _) if spins[i].abs() < BRAKE_STOPPED_RAD_S => {
-                    Brake::Holding(sense::wheel_spin_rad(&self.physics, &self.vehicle, t))
+                    Brake::Holding(readout::wheel_spin_rad(&self.physics, &self.vehicle, t))
                 }
                 (None, _) => Brake::Stopping,
             };
             if self.brakes[i] != before {
-                actuate::set_brake(&mut self.physics, &self.vehicle, model, t, self.brakes[i]);
+                inputs::set_brake(&mut self.physics, &self.vehicle, model, t, self.brakes[i]);
             }
         }
     }
@@ -167,7 +167,7 @@ impl World<'_> {
                 damping_n_m_s_rad: out.damping_n_s_m * arm * arm,
                 max_torque_n_m: out.force_bound_n(length) * arm,
             };
-            actuate::set_cylinder(&mut self.physics, &self.vehicle, i, &spring);
+            inputs::set_cylinder(&mut self.physics, &self.vehicle, i, &spring);
         }
     }
 }

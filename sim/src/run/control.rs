@@ -3,26 +3,27 @@
 //! command held until the next tick. A controller that says it cannot go on (an FMU whose step
 //! failed) ends the run as failed at that tick.
 
+use super::failure::RunFailure;
 use super::{Model, State, sense};
 use std::ops::ControlFlow;
 
 /// Ask the controller on the steps that start a control period; break if it failed.
-pub(super) fn tick(m: &Model<'_>, s: &mut State<'_>, k: u64, t: f64) -> ControlFlow<()> {
-    if !k.is_multiple_of(m.clock.control_every) {
+pub(super) fn tick(model: &Model<'_>, state: &mut State<'_>, k: u64, t: f64) -> ControlFlow<()> {
+    if !k.is_multiple_of(model.clock.control_every) {
         return ControlFlow::Continue(());
     }
-    let sample = sense::take(&s.world, t);
-    let metrics = crate::metrics::evaluate(&m.metrics, &sample);
+    let sample = sense::take(&state.world, t);
+    let metrics = crate::metrics::evaluate(&model.metrics, &sample);
     let obs = sense::observation(
-        &s.world,
+        &state.world,
         &sample,
         &metrics,
-        m.scenario.timing.control_period_s,
+        model.scenario.timing.control_period_s,
     );
-    s.command = s.controller.update(&obs);
-    match s.controller.failure() {
+    state.command = state.controller.update(&obs);
+    match state.controller.failure() {
         Some(why) => {
-            s.failure = Some(format!("the controller failed at t = {t:.4} s: {why}"));
+            state.failure = Some(RunFailure::ControllerFailed { time_s: t, why });
             ControlFlow::Break(())
         }
         None => ControlFlow::Continue(()),

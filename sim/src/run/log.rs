@@ -4,6 +4,7 @@
 //! failed), the manoeuvre's own detectors (which may end a tilt table once it has tipped). A run
 //! ends `rollover.grace_s` after a rollover.
 
+use super::failure::RunFailure;
 use super::{Flow, LogTick, Model, RunError, RunObserver, State, sense};
 use crate::record::{RecordError, TimeseriesWriter};
 use controllers::Controller;
@@ -31,59 +32,71 @@ pub(super) fn create(
 
 /// Log the step that ended at t + dt, if it ends a log period.
 pub(super) fn tick(
-    m: &Model<'_>,
-    s: &mut State<'_>,
+    model: &Model<'_>,
+    state: &mut State<'_>,
     t: f64,
     observer: &mut dyn RunObserver,
 ) -> Result<Flow, RunError> {
-    if !s.done.is_multiple_of(m.clock.log_every) {
+    if !state.done.is_multiple_of(model.clock.log_every) {
         return Ok(Flow::Continue(()));
     }
-    let time_s = t + m.clock.dt;
-    let sample = sense::take(&s.world, time_s);
-    let outcome = s.metrics.step(&m.metrics, &sample);
-    observe_actuators(m, s, &sample, time_s);
-    let targets = s.targets;
+    let time_s = t + model.clock.dt;
+    let sample = sense::take(&state.world, time_s);
+    let outcome = state.metrics.step(&model.metrics, &sample);
+    observe_actuators(model, state, &sample, time_s);
+    let targets = state.targets;
     let mut extra = vec![
         targets.speed_m_s,
         targets.articulation_rad.to_degrees(),
         targets.tilt_rad.to_degrees(),
-        s.world.drive.state().pressure_pa * 1e-6,
+        state.world.drive.state().pressure_pa * 1e-6,
     ];
-    extra.extend(s.controller.signal_values());
-    s.log.write(&outcome.metrics, &extra)?;
+    extra.extend(state.controller.signal_values());
+    state.log.write(&outcome.metrics, &extra)?;
     observer
-        .on_log_tick(&LogTick::new(time_s, &sample, &outcome, &extra, &s.world))
+        .on_log_tick(&LogTick::new(
+            time_s,
+            &sample,
+            &outcome,
+            &extra,
+            &state.world,
+        ))
         .map_err(RunError::Observer)?;
-    if let Some(problem) = s.watchdog.check(&sample, &s.world.terrain) {
-        s.failure = Some(format!("stopped at t = {time_s:.3} s: {problem}"));
+    if let Some(problem) = state.watchdog.check(&sample, &state.world.terrain) {
+        state.failure = Some(RunFailure::Watchdog { time_s, problem });
         return Ok(Flow::Break(()));
     }
-    let table_deg = m.scenario.ground_tilt_rad(time_s).to_degrees();
-    let detected = s
+    let table_deg = model.scenario.ground_tilt_rad(time_s).to_degrees();
+    let detected = state
         .manoeuvre
         .update(time_s, targets.tilt_rad, table_deg, &outcome.metrics);
     // A run ends a grace period after its rollover: what follows is the machine tumbling.
-    let rolled = s
+    let rolled = state
         .metrics
         .rollover()
-        .is_some_and(|r| time_s >= r.time_s + m.scenario.rollover.grace_s - 1e-9);
+        .is_some_and(|r| time_s >= r.time_s + model.scenario.rollover.grace_s - 1e-9);
     Ok(if rolled { Flow::Break(()) } else { detected })
 }
 
 /// The summary's actuator figures: cylinder lengths and reserve, the speed given up.
-fn observe_actuators(m: &Model<'_>, s: &mut State<'_>, sample: &crate::metrics::Sample, t: f64) {
-    let strokes = s.world.strokes_m();
+fn observe_actuators(
+    model: &Model<'_>,
+    state: &mut State<'_>,
+    sample: &crate::metrics::Sample,
+    t: f64,
+) {
+    let strokes = state.world.strokes_m();
     let lengths = sample.cylinders.map(|c| c.length_m);
-    let turn_start = match &m.scenario.manoeuvre {
+    let turn_start = match &model.scenario.manoeuvre {
         crate::scenario::Manoeuvre::DriveTurn(d) => Some(d.turn_start_s),
         _ => None,
     };
     let steady = turn_start.is_none_or(|start| t < start);
     let shortfall = turn_start
         .filter(|&start| t >= start)
-        .map(|_| m.scenario.target_speed_m_s(t) - sample.speed_m_s);
-    s.metrics
+        .map(|_| model.scenario.target_speed_m_s(t) - sample.speed_m_s);
+    state
+        .metrics
         .summary_mut()
         .observe_actuators(&lengths, &strokes, steady, shortfall);
 }

@@ -28,6 +28,7 @@
 
 mod actuate;
 mod control;
+mod failure;
 pub mod fit;
 mod log;
 mod observe;
@@ -50,6 +51,7 @@ use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+pub use failure::Divergence;
 pub use observe::{LogTick, NoObserver, ObserverError, RunObserver, RunStart};
 pub use prepare::{PrepareError, Prepared, load_chassis, prepare};
 pub use world::World;
@@ -200,8 +202,8 @@ struct State<'a> {
     log: TimeseriesWriter,
     /// Physics steps done after t = 0.
     done: u64,
-    /// Why the run stopped early (it diverged, or the watchdog stopped it).
-    failure: Option<String>,
+    /// Why the run stopped early, if it did.
+    failure: Option<failure::RunFailure>,
     watchdog: watchdog::Watchdog,
 }
 
@@ -279,7 +281,7 @@ fn finish(
     manoeuvre.finish(summary);
     summary.round_times(model.scenario.output.log_period_s);
     match failure {
-        Some(f) => summary.fail(f),
+        Some(f) => summary.fail(f.to_string()),
         None => summary.complete(),
     }
     record::write_summary(&out_dir.join(record::SUMMARY_FILE), metrics.summary())?;

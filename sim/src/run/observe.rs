@@ -60,7 +60,9 @@ impl<'a> LogTick<'a> {
     pub fn velocity(&self, id: BodyId) -> (Vector3<f64>, Vector3<f64>) {
         match id {
             BodyId::Barrel(_) | BodyId::Rod(_) => (Vector3::zeros(), Vector3::zeros()),
-            _ => crate::vehicle::sense::body_velocity(&self.world.physics, &self.world.vehicle, id),
+            _ => {
+                crate::vehicle::readout::body_velocity(&self.world.physics, &self.world.vehicle, id)
+            }
         }
     }
 }

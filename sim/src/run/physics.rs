@@ -3,10 +3,11 @@
 //! each cylinder's length, rate and force into the hydraulic model, and the groups' masses,
 //! CMs and filtered CM accelerations.
 
+use super::failure::{Divergence, RunFailure};
 use super::world::{World, groups};
 use super::{Flow, Model, State};
 use crate::hydraulics::Measurement;
-use crate::vehicle::sense;
+use crate::vehicle::readout;
 use chassis_model::CylinderId;
 use std::ops::ControlFlow;
 
@@ -15,29 +16,29 @@ const RUNAWAY_DISTANCE_M: f32 = 1.0e4;
 const RUNAWAY_SPEED_M_S: f32 = 1.0e3;
 
 /// Step `k` of the run (from t to t + dt); breaks when the world diverged.
-pub(super) fn step(m: &Model<'_>, s: &mut State<'_>, k: u64, t: f64) -> Flow {
-    let advanced = advance(&mut s.world, m.clock.dt);
-    s.done = k + 1;
+pub(super) fn step(model: &Model<'_>, state: &mut State<'_>, k: u64, t: f64) -> Flow {
+    let advanced = advance(&mut state.world, model.clock.dt);
+    state.done = k + 1;
     match advanced {
         Ok(()) => ControlFlow::Continue(()),
-        Err(problem) => {
-            s.failure = Some(format!(
-                "diverged at t = {:.4} s: {problem}",
-                t + m.clock.dt
-            ));
+        Err(divergence) => {
+            state.failure = Some(RunFailure::Diverged {
+                time_s: t + model.clock.dt,
+                divergence,
+            });
             ControlFlow::Break(())
         }
     }
 }
 
 /// One engine step of `dt`, then the read-back; the first diverged body, if one did.
-pub(super) fn advance(w: &mut World<'_>, dt: f64) -> Result<(), String> {
-    w.physics.step();
-    if let Some(problem) = w.divergence() {
-        return Err(problem);
+pub(super) fn advance(world: &mut World<'_>, dt: f64) -> Result<(), Divergence> {
+    world.physics.step();
+    if let Some(divergence) = world.divergence() {
+        return Err(divergence);
     }
-    w.observe_cylinders();
-    w.after_step(dt);
+    world.observe_cylinders();
+    world.after_step(dt);
     Ok(())
 }
 
@@ -47,14 +48,14 @@ impl World<'_> {
     /// through the mounting triangle from the hinge's swing, the force from the torque the
     /// hinge passed over its lever arm.
     pub fn observe_cylinders(&mut self) {
-        self.joints = sense::measured_pose(&self.physics, &self.vehicle);
+        self.joints = readout::measured_pose(&self.physics, &self.vehicle);
         let pose = &self.joints;
         for id in CylinderId::ALL {
             let mechanism = self.chassis.mechanism(id.kind);
             let swing = pose.swing(id);
             let arm = mechanism.length_rate(swing);
-            let rate = sense::swing_rate_rad_s(&self.physics, &self.vehicle, id);
-            let (oil, stops) = sense::hinge_torques_n_m(&self.physics, &self.vehicle, id);
+            let rate = readout::swing_rate_rad_s(&self.physics, &self.vehicle, id);
+            let (oil, stops) = readout::hinge_torques_n_m(&self.physics, &self.vehicle, id);
             self.cylinders[id.index()].observe(Measurement {
                 length_m: mechanism.length(swing),
                 rate_m_s: arm * rate,
@@ -85,7 +86,7 @@ impl World<'_> {
     }
 
     /// The first body whose state is not finite or has run away, if any, in model order.
-    pub fn divergence(&self) -> Option<String> {
+    pub fn divergence(&self) -> Option<Divergence> {
         self.vehicle.bodies.iter().find_map(|(id, h)| {
             let b = &self.physics.bodies[*h];
             let (p, v) = (b.translation(), b.linvel());
@@ -93,13 +94,10 @@ impl World<'_> {
                 || !v.is_finite()
                 || p.length() > RUNAWAY_DISTANCE_M
                 || v.length() > RUNAWAY_SPEED_M_S;
-            bad.then(|| {
-                format!(
-                    "body {} at position {:?}, velocity {:?} m/s",
-                    id.name(),
-                    p.to_array(),
-                    v.to_array()
-                )
+            bad.then(|| Divergence {
+                body: *id,
+                position_m: p.to_array(),
+                velocity_m_s: v.to_array(),
             })
         })
     }

@@ -4,31 +4,32 @@
 //! the articulation at its starting target and the cylinders holding. Nothing is logged and the
 //! controller is not asked.
 
+use super::failure::RunFailure;
 use super::{Model, State, actuate, physics};
 use controllers::Command;
 
 /// Step the world for `timing.settle_s`; a divergence ends the run before it starts.
-pub(super) fn settle(m: &Model<'_>, s: &mut State<'_>) {
-    let scenario = m.scenario;
-    let dt = m.clock.dt;
+pub(super) fn settle(model: &Model<'_>, state: &mut State<'_>) {
+    let scenario = model.scenario;
+    let dt = model.clock.dt;
     let speed_m_s = (!scenario.brakes_applied(0.0)).then_some(0.0);
-    for k in 0..m.clock.settle_steps {
-        let tilt_rad = scenario.ground_tilt_rad(0.0) - s.world.terrain.slope_rad();
+    for k in 0..model.clock.settle_steps {
+        let tilt_rad = scenario.ground_tilt_rad(0.0) - state.world.terrain.slope_rad();
         let articulation_rad = scenario.target_articulation_rad(0.0);
         actuate::apply(
-            m,
-            &mut s.world,
+            model,
+            &mut state.world,
             tilt_rad,
             speed_m_s,
             articulation_rad,
             &Command::hold(),
         );
-        if let Err(problem) = physics::advance(&mut s.world, dt) {
-            let into = (k + 1) as f64 * dt;
-            s.failure = Some(format!(
-                "diverged while settling, {into:.4} s into the {:.1} s before t = 0: {problem}",
-                scenario.timing.settle_s
-            ));
+        if let Err(divergence) = physics::advance(&mut state.world, dt) {
+            state.failure = Some(RunFailure::DivergedSettling {
+                into_s: (k + 1) as f64 * dt,
+                settle_s: scenario.timing.settle_s,
+                divergence,
+            });
             return;
         }
     }

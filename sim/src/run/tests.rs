@@ -3,7 +3,7 @@
 
 use super::World;
 use crate::scenario::Scenario;
-use crate::vehicle::{ContactModel, actuate, sense};
+use crate::vehicle::{ContactModel, inputs, readout};
 use chassis_model::{BodyId, Chassis, Kinematics, Pose, Tyre};
 use controllers::Command;
 
@@ -41,7 +41,7 @@ impl Parked<'_> {
         for _ in 0..(seconds / self.dt).round() as usize {
             self.w.drive_wheels(&self.model, None, self.dt);
             let w = &mut self.w;
-            actuate::set_articulation(
+            inputs::set_articulation(
                 &mut w.physics,
                 &w.vehicle,
                 &self.model,
@@ -60,7 +60,7 @@ impl Parked<'_> {
             .vehicle
             .wheel_colliders
             .iter()
-            .map(|c| sense::wheel_load_n(&self.w.physics, *c))
+            .map(|c| readout::wheel_load_n(&self.w.physics, *c))
             .sum()
     }
 }
@@ -72,7 +72,7 @@ fn parked_on_30_degrees_the_ground_carries_m_g_cos_slope_and_the_cylinders_hold(
     let chassis = Chassis::default_asset().expect("shipped chassis");
     let mut p = park(&chassis, None);
     p.run(1.0);
-    let start = sense::measured_pose(&p.w.physics, &p.w.vehicle);
+    let start = readout::measured_pose(&p.w.physics, &p.w.vehicle);
     p.run(3.0);
     let expected = chassis.total_mass() * G * 30f64.to_radians().cos();
     let total = p.total_load();
@@ -80,7 +80,7 @@ fn parked_on_30_degrees_the_ground_carries_m_g_cos_slope_and_the_cylinders_hold(
         (total - expected).abs() < 0.01 * expected,
         "{total} N vs {expected} N"
     );
-    let end = sense::measured_pose(&p.w.physics, &p.w.vehicle);
+    let end = readout::measured_pose(&p.w.physics, &p.w.vehicle);
     for i in 0..6 {
         let drift = (end.swing_rad[i] - start.swing_rad[i]).to_degrees().abs();
         assert!(drift < 0.05, "leg {i} swung {drift}° with its valve closed");
@@ -95,7 +95,7 @@ fn parked_on_30_degrees_with_brakes_the_machine_creeps_less_than_1_mm_s() {
     let mut p = park(&chassis, None);
     p.run(2.0);
     let at = |p: &Parked| {
-        sense::body_pose(&p.w.physics, &p.w.vehicle, BodyId::RearFrame)
+        readout::body_pose(&p.w.physics, &p.w.vehicle, BodyId::RearFrame)
             .translation
             .vector
     };
@@ -120,28 +120,28 @@ fn physics_bodies_sit_where_the_product_of_exponentials_puts_them() {
         );
         let mut p = park(&chassis, (articulation != 0.0).then_some(circle.as_str()));
         p.run(1.0);
-        let measured = sense::measured_pose(&p.w.physics, &p.w.vehicle);
+        let measured = readout::measured_pose(&p.w.physics, &p.w.vehicle);
         assert!(
             (measured.articulation_rad.to_degrees() - articulation).abs() < 0.2,
             "{articulation}° asked, {}° held",
             measured.articulation_rad.to_degrees()
         );
         let k = Kinematics::new(&chassis);
-        let rear = sense::body_pose(&p.w.physics, &p.w.vehicle, BodyId::RearFrame);
+        let rear = readout::body_pose(&p.w.physics, &p.w.vehicle, BodyId::RearFrame);
         let nominal = Pose::nominal(&chassis);
         for t in Tyre::ALL {
             let carrier = BodyId::Leg(Kinematics::wheel_carrier(t));
             let hub_local = k.body_pose(carrier, &nominal).inverse()
                 * k.configuration(&nominal).wheel_centres[t.index()];
             let physics = rear.inverse()
-                * (sense::body_pose(&p.w.physics, &p.w.vehicle, carrier) * hub_local);
+                * (readout::body_pose(&p.w.physics, &p.w.vehicle, carrier) * hub_local);
             let poe = k.configuration(&measured).wheel_centres[t.index()];
             let err = (physics - poe).norm();
             assert!(err < 1e-3, "{}° {}: {err} m", articulation, t.name());
         }
         // The cylinders are the paper's triangles (eqs 7-12) at the measured swings.
         for id in chassis_model::CylinderId::ALL {
-            let (b, c) = sense::cylinder_ends(&p.w.physics, &p.w.vehicle, id);
+            let (b, c) = readout::cylinder_ends(&p.w.physics, &p.w.vehicle, id);
             let length = (c - b).norm();
             let triangle = chassis.mechanism(id.kind).length(measured.swing(id));
             assert!(

@@ -4,12 +4,12 @@
 //! steering, cylinders) and `physics` (the engine's step and what is read back after it).
 
 use super::RunError;
-use crate::drive::{Drive, DriveSpec};
+use crate::drive::{DriveSpec, HydrostaticDrive};
 use crate::hydraulics::{Cylinder, CylinderSpec};
 use crate::scenario::Scenario;
 use crate::terrain::{Terrain, insert_ground};
-use crate::vehicle::actuate::Brake;
-use crate::vehicle::{ContactModel, Vehicle, actuate, build_vehicle, convert, sense};
+use crate::vehicle::inputs::Brake;
+use crate::vehicle::{ContactModel, Vehicle, build_vehicle, convert, inputs, readout};
 use chassis_model::{BodyId, Chassis, CylinderId, Kinematics, Pose, Tyre};
 use nalgebra::{Isometry3, Translation3, Vector3};
 use rapier3d::prelude::*;
@@ -25,7 +25,7 @@ pub struct World<'a> {
     pub physics: PhysicsWorld,
     pub vehicle: Vehicle,
     pub cylinders: Vec<Cylinder>,
-    pub drive: Drive,
+    pub drive: HydrostaticDrive,
     /// The joint coordinates as the engine has them after the last step (measured once per
     /// step, by [`World::observe_cylinders`]; at the start, as the machine was assembled).
     pub joints: Pose,
@@ -76,13 +76,14 @@ impl<'a> World<'a> {
                 })
             })
             .collect::<Result<Vec<_>, _>>()?;
-        let drive = Drive::new(DriveSpec::from_chassis(chassis)).map_err(RunError::Drive)?;
+        let drive =
+            HydrostaticDrive::new(DriveSpec::from_chassis(chassis)).map_err(RunError::Drive)?;
         // The machine is assembled with its brakes holding, at spin angle zero.
         for t in Tyre::ALL {
-            actuate::set_brake(&mut physics, &vehicle, model, t, Brake::Holding(0.0));
+            inputs::set_brake(&mut physics, &vehicle, model, t, Brake::Holding(0.0));
         }
         let groups = groups(&physics, &vehicle);
-        let joints = sense::measured_pose(&physics, &vehicle);
+        let joints = readout::measured_pose(&physics, &vehicle);
         let axles = chassis_model::steering::AxleDistances::of(chassis, &Pose::nominal(chassis));
         Ok(Self {
             chassis,
@@ -106,7 +107,7 @@ impl<'a> World<'a> {
 
     /// A body's world pose, f64.
     pub fn pose(&self, id: BodyId) -> Isometry3<f64> {
-        sense::body_pose(&self.physics, &self.vehicle, id)
+        readout::body_pose(&self.physics, &self.vehicle, id)
     }
 
     /// Each cylinder's stroke limits `(min, max)`, m, in [`CylinderId::ALL`] order: its
@@ -121,7 +122,7 @@ impl<'a> World<'a> {
     /// The machine's forward speed, m/s: the rear frame's velocity along its own x.
     pub fn speed_m_s(&self) -> f64 {
         let rear = self.pose(BodyId::RearFrame);
-        let (v, _) = sense::body_velocity(&self.physics, &self.vehicle, BodyId::RearFrame);
+        let (v, _) = readout::body_velocity(&self.physics, &self.vehicle, BodyId::RearFrame);
         v.dot(&(rear.rotation * Vector3::x()))
     }
 }
@@ -141,7 +142,7 @@ pub(super) fn groups(physics: &PhysicsWorld, vehicle: &Vehicle) -> [Group; 3] {
         let b = &physics.bodies[*h];
         let m = f64::from(b.mass());
         let c = convert::to_vec(b.center_of_mass());
-        let (v, _) = sense::body_velocity(physics, vehicle, *id);
+        let (v, _) = readout::body_velocity(physics, vehicle, *id);
         let slot = if id.frame() == chassis_model::FrameId::Front {
             1
         } else {
@@ -247,7 +248,7 @@ mod tests {
         assert_eq!(w.divergence(), None);
         let h = w.vehicle.body(BodyId::Leg(CylinderId::ALL[3]));
         w.physics.bodies[h].set_translation(Vector::new(f32::NAN, 0.0, 0.0), true);
-        let report = w.divergence().expect("diverged");
+        let report = w.divergence().expect("diverged").to_string();
         assert!(report.contains("leg_front_right"), "{report}");
     }
 }

@@ -1,4 +1,6 @@
-//! Driving the vehicle's joints: the actuator stage's only contact with the engine.
+//! The vehicle's inputs: what the actuator stage (`run`'s `actuate`) writes into the engine's
+//! joints (the steering servo and the waist's limits, the wheel torques, the brakes, the
+//! cylinders' springs on the leg hinges). It is that stage's only contact with the engine.
 
 use super::{ContactModel, Vehicle, convert};
 use chassis_model::{BodyId, Kinematics, Pose, Tyre};
@@ -133,7 +135,7 @@ pub enum Brake {
     Released,
     /// Stopping the wheel: a friction torque against its spin, up to the brake's capacity.
     Stopping,
-    /// Holding the wheel at this spin angle (rad, as [`super::sense::wheel_spin_rad`] reads
+    /// Holding the wheel at this spin angle (rad, as [`super::readout::wheel_spin_rad`] reads
     /// it) with a stiff spring, up to the brake's capacity.
     Holding(f64),
 }

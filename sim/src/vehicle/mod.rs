@@ -23,10 +23,10 @@
 //!   relief limits, as MuJoCo turns a tendon actuator into a generalized force. The barrel's
 //!   and rod's masses ride on the bodies they are pinned to.
 
-pub mod actuate;
 mod build;
 pub mod convert;
-pub mod sense;
+pub mod inputs;
+pub mod readout;
 
 pub use build::{ContactModel, Vehicle, build_vehicle};
 

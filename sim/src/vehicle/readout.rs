@@ -1,4 +1,5 @@
-//! Reading the vehicle's state back from the engine: joint coordinates and contact loads.
+//! The vehicle's readout: its state read back from the engine (poses, velocities, joint
+//! coordinates, wheel loads, hinge torques), for the sensing and the physics step.
 
 use super::Vehicle;
 use super::convert;
