@@ -7,7 +7,9 @@
 //! to a folder named by its contents (under `$XDG_CACHE_HOME/chassis-sim`, `~/.cache/chassis-sim`,
 //! or the temporary folder), so the paths inside the scenarios (a rule base, a chassis, a golden
 //! trace: relative to the scenario file) resolve as in the repository, and the resolved
-//! `scenario.toml` of a run stays rerunnable.
+//! `scenario.toml` of a run stays rerunnable. Writing a tree removes the trees of other builds
+//! that no running process holds (see [`LOCK_FILE`]), so the cache keeps one tree per binary in
+//! use rather than one per binary ever built.
 
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
@@ -19,7 +21,7 @@ mod embedded {
 /// Why the shipped tree could not be written out.
 #[derive(Debug, thiserror::Error)]
 pub enum ShippedError {
-    #[error("cannot write the shipped scenarios to {path}: {source}")]
+    #[error("cannot write the shipped scenarios to {path}")]
     Write {
         path: PathBuf,
         source: std::io::Error,
@@ -64,18 +66,115 @@ pub fn sweep_names() -> Vec<&'static str> {
 }
 
 /// The folder the shipped tree is written to (written when missing or changed): it holds
-/// `scenarios/` and `assets/` as in the repository.
+/// `scenarios/` and `assets/` as in the repository. The process holds the tree's lock (see
+/// [`hold`]) until it ends.
 pub fn root() -> Result<PathBuf, ShippedError> {
-    // Checked (every file read back) once per process, however many names are looked up.
-    static CHECKED: std::sync::OnceLock<()> = std::sync::OnceLock::new();
+    // Checked (every file read back) and locked once per process, however many names are
+    // looked up.
+    static HELD: std::sync::OnceLock<Option<std::fs::File>> = std::sync::OnceLock::new();
     let dir = root_path();
-    if CHECKED.get().is_none() {
-        if !matches(dir) {
-            write_tree(dir.parent().unwrap_or(dir), dir)?;
-        }
-        let _ = CHECKED.set(());
+    if HELD.get().is_none() {
+        let lock = hold(dir)?;
+        let _ = HELD.set(lock);
     }
     Ok(dir.to_path_buf())
+}
+
+/// How often [`hold`] writes the tree again when another process removed it meanwhile.
+const HOLD_ATTEMPTS: usize = 3;
+
+/// The tree in `dir` checked, written when missing or changed, and a shared lock taken on its
+/// [`LOCK_FILE`], returned to be held for as long as the tree is used (`None` where the lock
+/// file cannot be made, in a folder that cannot be written: such a tree is used unlocked).
+///
+/// Each binary with other shipped files writes its own tree beside the others, so the cache
+/// would grow by a tree per build. A process that writes a tree therefore removes the other
+/// trees no process is using ([`prune_others`]). Whether one is in use is told by a lock rather
+/// than by its age: a sweep may use a tree for days, and a process's lock ends with it however
+/// it ends, so no stale mark is left behind. The lock is taken before the tree is checked,
+/// and the check repeated after a write, so a tree removed between the check and the lock is
+/// written again instead of used.
+fn hold(dir: &Path) -> Result<Option<std::fs::File>, ShippedError> {
+    let base = dir.parent().unwrap_or(dir);
+    let mut wrote = false;
+    for _ in 0..HOLD_ATTEMPTS {
+        if dir.is_dir() {
+            let lock = lock_shared(dir);
+            if matches(dir) {
+                if wrote {
+                    prune_others(base, dir);
+                }
+                return Ok(lock);
+            }
+        }
+        write_tree(base, dir)?;
+        wrote = true;
+    }
+    Err(ShippedError::Write {
+        path: dir.to_path_buf(),
+        source: std::io::Error::other("another process removed it each time it was written"),
+    })
+}
+
+/// The lock file in a written-out tree that marks it as in use (a shared lock per process).
+pub const LOCK_FILE: &str = ".lock";
+
+/// A shared lock on `dir`'s [`LOCK_FILE`], made when missing; `None` when it cannot be.
+fn lock_shared(dir: &Path) -> Option<std::fs::File> {
+    let file = std::fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(dir.join(LOCK_FILE))
+        .ok()?;
+    file.lock_shared().ok()?;
+    Some(file)
+}
+
+/// How long a tree without a [`LOCK_FILE`] is kept: it was written by a binary from before the
+/// lock, which may be using it without one.
+const UNMARKED_KEPT: std::time::Duration = std::time::Duration::from_secs(24 * 3600);
+
+/// Whether `dir` has no lock file and was written within [`UNMARKED_KEPT`].
+fn unmarked_and_recent(dir: &Path) -> bool {
+    if dir.join(LOCK_FILE).exists() {
+        return false;
+    }
+    let age = std::fs::metadata(dir)
+        .and_then(|m| m.modified())
+        .map(|t| t.elapsed().unwrap_or_default());
+    age.map_or(true, |a| a < UNMARKED_KEPT)
+}
+
+/// Remove every other `shipped-*` tree under `base` whose lock no process holds: each is
+/// locked exclusively while it is removed, so a process starting to use it waits, then finds
+/// it gone and writes its own. A tree whose lock cannot be taken, or that cannot be removed,
+/// is left as it is.
+fn prune_others(base: &Path, keep: &Path) {
+    let Ok(entries) = std::fs::read_dir(base) else {
+        return;
+    };
+    for entry in entries.flatten() {
+        let path = entry.path();
+        let shipped = entry
+            .file_name()
+            .to_str()
+            .is_some_and(|n| n.starts_with("shipped-"));
+        if !shipped || path == keep || !path.is_dir() || unmarked_and_recent(&path) {
+            continue;
+        }
+        let Ok(lock) = std::fs::OpenOptions::new()
+            .create(true)
+            .truncate(false)
+            .write(true)
+            .open(path.join(LOCK_FILE))
+        else {
+            continue;
+        };
+        if lock.try_lock().is_ok() {
+            let _ = std::fs::remove_dir_all(&path);
+        }
+    }
 }
 
 /// Where the shipped tree is (or would be) written: named by the hash of its contents.
@@ -233,6 +332,53 @@ mod tests {
             default,
             Some(sim::scenario::DEFAULT_SCENARIO_TOML.as_bytes())
         );
+    }
+
+    /// Each build's binary writes its own tree, so without pruning the cache grew by one tree
+    /// per build. Writing a tree removes the others, but never one another process is using.
+    #[test]
+    fn writing_a_tree_removes_the_other_trees_but_not_one_in_use() {
+        let base =
+            std::env::temp_dir().join(format!("chassis_shipped_prune_{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&base);
+        let tree = |name: &str| {
+            let dir = base.join(name);
+            std::fs::create_dir_all(dir.join("scenarios")).expect("tree");
+            std::fs::write(dir.join(LOCK_FILE), "").expect("lock file");
+            dir
+        };
+        let stale = tree("shipped-0000000000000001");
+        let in_use = tree("shipped-0000000000000002");
+        let other = tree("runs");
+        let user = lock_shared(&in_use).expect("a shared lock");
+        let dir = base.join("shipped-0000000000000003");
+        let held = hold(&dir).expect("written");
+        assert!(held.is_some(), "the new tree is locked while in use");
+        assert!(matches(&dir));
+        assert!(!stale.exists(), "an unused tree is removed");
+        assert!(in_use.exists(), "a tree another process holds is kept");
+        assert!(other.exists(), "a folder that is no shipped tree is kept");
+        // Once its user is gone, the next tree written removes it.
+        drop(user);
+        drop(held);
+        let next = base.join("shipped-0000000000000004");
+        hold(&next).expect("written");
+        assert!(!in_use.exists() && !dir.exists() && next.exists());
+        let _ = std::fs::remove_dir_all(&base);
+    }
+
+    /// A tree written by a binary from before the lock carries no lock file: it may be in use,
+    /// so it is kept for a day.
+    #[test]
+    fn a_recent_tree_without_a_lock_file_is_kept() {
+        let base =
+            std::env::temp_dir().join(format!("chassis_shipped_unmarked_{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&base);
+        let old = base.join("shipped-0000000000000001");
+        std::fs::create_dir_all(&old).expect("tree");
+        prune_others(&base, &base.join("shipped-0000000000000002"));
+        assert!(old.exists());
+        let _ = std::fs::remove_dir_all(&base);
     }
 
     #[test]
