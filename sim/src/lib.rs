@@ -18,6 +18,7 @@
 //!   detectors and the run summary with its list of figures, from plain sampled data;
 //! - [`record`]: the time-series CSV (units in the header, every value hashed) and its reader,
 //!   the atomic `summary.json` and the atomic file replacement every rewritten result uses;
+//! - [`error_chain`]: an error and its causes as one line, for messages written into files;
 //! - [`stable`]: the one hash (FNV-1a) and the one seeded generator (SplitMix64), whose output
 //!   never changes with a dependency.
 //!
@@ -35,6 +36,7 @@
 //! ```
 
 pub mod drive;
+pub mod error_chain;
 pub mod hydraulics;
 pub mod metrics;
 pub mod record;

@@ -62,19 +62,19 @@ pub use crate::record::SCENARIO_FILE;
 /// error: it ends with a failed summary.
 #[derive(Debug, thiserror::Error)]
 pub enum RunError {
-    #[error("{0}")]
+    #[error(transparent)]
     Terrain(#[from] crate::terrain::TerrainError),
-    #[error("{0}")]
+    #[error(transparent)]
     Record(#[from] crate::record::RecordError),
-    #[error("{0}")]
+    #[error(transparent)]
     Drive(crate::drive::DriveSpecError),
-    #[error("cylinder {name}: {source}")]
+    #[error("cylinder {name}")]
     Cylinder {
         name: &'static str,
         #[source]
         source: crate::hydraulics::CylinderSpecError,
     },
-    #[error("{path}: cannot create the output folder: {source}")]
+    #[error("{path}: cannot create the output folder")]
     OutputDir {
         path: PathBuf,
         #[source]
@@ -86,13 +86,13 @@ pub enum RunError {
         input.display()
     )]
     OutputHoldsInput { out: PathBuf, input: PathBuf },
-    #[error("writing {path}: {source}")]
+    #[error("writing {path}")]
     Write {
         path: PathBuf,
         #[source]
         source: std::io::Error,
     },
-    #[error("{0}")]
+    #[error(transparent)]
     Observer(ObserverError),
 }
 

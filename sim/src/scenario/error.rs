@@ -7,7 +7,7 @@ pub use chassis_model::Problem;
 /// Why a scenario could not be loaded. `file` is the scenario's name as the user gave it.
 #[derive(Debug, thiserror::Error)]
 pub enum ScenarioError {
-    #[error("{file}: cannot read the scenario file: {source}")]
+    #[error("{file}: cannot read the scenario file")]
     Read {
         file: String,
         #[source]

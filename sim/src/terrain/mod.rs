@@ -40,7 +40,7 @@ pub use ground::{FRICTION_COMBINE_RULE, PLANE_HALF_EXTENTS_M, insert_ground};
 /// Why a terrain could not be built. Height-file errors name the file and the line.
 #[derive(Debug, thiserror::Error)]
 pub enum TerrainError {
-    #[error("{file}: cannot read the height file: {source}")]
+    #[error("{file}: cannot read the height file")]
     Read {
         file: String,
         #[source]

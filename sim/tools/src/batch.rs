@@ -4,6 +4,7 @@
 //! input order whatever order the threads finish in.
 
 use rayon::prelude::*;
+use sim::error_chain::ErrorChain;
 use sim::metrics::Summary;
 use sim::run::{PrepareError, Prepared};
 use sim::scenario::{Scenario, ScenarioError};
@@ -19,13 +20,13 @@ pub const CHECK_REPORT_FILE: &str = "check.json";
 pub enum BatchError {
     #[error("{}: no such file or folder", .0.display())]
     NoSuchPath(PathBuf),
-    #[error("{}: cannot list the folder: {source}", path.display())]
+    #[error("{}: cannot list the folder", path.display())]
     List {
         path: PathBuf,
         #[source]
         source: std::io::Error,
     },
-    #[error("{}", .0.iter().map(ToString::to_string).collect::<Vec<_>>().join("\n"))]
+    #[error("{}", .0.iter().map(|e| ErrorChain(e).to_string()).collect::<Vec<_>>().join("\n"))]
     Scenarios(Vec<ScenarioError>),
     #[error("cannot start {jobs} worker threads")]
     Threads {
@@ -164,19 +165,23 @@ pub fn run_one(file: &Path, scenario: &Scenario, dir: &Path) -> Result<Summary, 
     let prepared = Prepared::new(scenario.clone(), Some(file)).map_err(|e| problem(file, &e))?;
     prepared
         .run(dir, &mut sim::run::NoObserver)
-        .map_err(|e| e.to_string())
+        .map_err(|e| ErrorChain(&e).to_string())
 }
 
 fn problem(file: &Path, e: &PrepareError) -> String {
     let file = file.display();
     match e {
-        PrepareError::Scenario(e) => e.to_string(),
-        PrepareError::Chassis { source, .. } => format!("{file}: the chassis: {source}"),
+        PrepareError::Scenario(e) => ErrorChain(e).to_string(),
+        PrepareError::Chassis { source, .. } => {
+            format!("{file}: the chassis: {}", ErrorChain(source))
+        }
         PrepareError::DoesNotFit { chassis, problems } => {
             let list: Vec<String> = problems.iter().map(|p| format!("{file}: {p}")).collect();
             format!("does not fit the chassis {chassis}: {}", list.join("; "))
         }
-        PrepareError::Controller { source, .. } => format!("{file}: the controller: {source}"),
+        PrepareError::Controller { source, .. } => {
+            format!("{file}: the controller: {}", ErrorChain(source))
+        }
     }
 }
 

@@ -85,26 +85,10 @@ fn main() -> ExitCode {
     match result {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("error: {}", message(&e));
+            // The error and its causes, `: `-separated: each error states only its own failure
+            // and hands its cause on as the source.
+            eprintln!("error: {e:#}");
             ExitCode::from(2)
         }
     }
-}
-
-/// The error and its causes, `: `-separated, each said once. The library's errors write their
-/// cause into their own message (so a program that prints only the error still says why) and
-/// also hand it on as the source: a cause already in the text is not repeated.
-fn message(e: &anyhow::Error) -> String {
-    let mut text = String::new();
-    for cause in e.chain() {
-        let c = cause.to_string();
-        if c.is_empty() || text.contains(&c) {
-            continue;
-        }
-        if !text.is_empty() {
-            text.push_str(": ");
-        }
-        text.push_str(&c);
-    }
-    text
 }

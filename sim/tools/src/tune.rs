@@ -61,7 +61,7 @@ pub enum TuneError {
     NoFolder { dir: PathBuf },
     #[error("{}: no such file: the folder holds no sweep's results (is it a sweep's --out?)", path.display())]
     NoResults { path: PathBuf },
-    #[error("{}: cannot read it: {source}", path.display())]
+    #[error("{}: cannot read it", path.display())]
     Read {
         path: PathBuf,
         #[source]
@@ -106,7 +106,7 @@ pub enum TuneError {
         reference: String,
         case: String,
     },
-    #[error("writing {}: {source}", path.display())]
+    #[error("writing {}", path.display())]
     Write {
         path: PathBuf,
         #[source]

@@ -43,7 +43,7 @@ pub enum GoldenError {
     #[error("expect.golden.channels: `{0}` is not a column of the run's time series")]
     NoSuchChannel(String),
     #[error(
-        "{}: cannot read the golden trace ({source}); `chassis-sim check --update-golden` writes it",
+        "{}: cannot read the golden trace; `chassis-sim check --update-golden` writes it",
         path.display()
     )]
     Read {

@@ -23,6 +23,7 @@ pub use files::{JSON_FILE, JUNIT_FILE, junit_xml, write_reports};
 use crate::batch::{self, BatchError};
 use crate::progress::{Progress, ProgressView};
 use serde::Serialize;
+use sim::error_chain::ErrorChain;
 use sim::metrics::{Status, Summary, figure};
 use sim::scenario::{Bound, BoundKind, Expect, Scenario};
 use std::path::{Path, PathBuf};
@@ -33,7 +34,7 @@ use std::time::Instant;
 pub enum CheckError {
     #[error(transparent)]
     Batch(#[from] BatchError),
-    #[error("writing {}: {source}", path.display())]
+    #[error("writing {}", path.display())]
     Write {
         path: PathBuf,
         #[source]
@@ -395,20 +396,20 @@ fn golden_step(
         &spec.channels,
         spec.every_s,
     )
-    .map_err(|e| format!("{}: {e}", batch::shown(file).display()))?;
+    .map_err(|e| format!("{}: {}", batch::shown(file).display(), ErrorChain(&e)))?;
     if update {
         let text = golden::render(&run, &batch::shown(file).display().to_string());
         sim::record::write_atomically(&spec.file, text.as_bytes())
-            .map_err(|e| format!("{}: {e}", batch::shown(file).display()))?;
+            .map_err(|e| format!("{}: {}", batch::shown(file).display(), ErrorChain(&e)))?;
         return Ok(GoldenStep::Updated(
             batch::shown(&spec.file).display().to_string(),
         ));
     }
-    let reference =
-        golden::read(&spec.file).map_err(|e| format!("{}: {e}", batch::shown(file).display()))?;
+    let reference = golden::read(&spec.file)
+        .map_err(|e| format!("{}: {}", batch::shown(file).display(), ErrorChain(&e)))?;
     golden::compare(spec, &run, &reference)
         .map(GoldenStep::Compared)
-        .map_err(|e| format!("{}: {e}", batch::shown(file).display()))
+        .map_err(|e| format!("{}: {}", batch::shown(file).display(), ErrorChain(&e)))
 }
 
 #[cfg(test)]

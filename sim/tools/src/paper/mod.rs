@@ -116,7 +116,7 @@ impl CaseRun {
 /// Why the paper comparison could not be made.
 #[derive(Debug, thiserror::Error)]
 pub enum PaperError {
-    #[error("{0}")]
+    #[error(transparent)]
     Batch(#[from] BatchError),
     #[error("{0}: no summary")]
     NoSummary(String),
@@ -124,7 +124,7 @@ pub enum PaperError {
     Trace(#[from] check::golden::GoldenError),
     #[error(transparent)]
     Plot(#[from] PlotError),
-    #[error("writing {}: {source}", path.display())]
+    #[error("writing {}", path.display())]
     Write {
         path: PathBuf,
         #[source]

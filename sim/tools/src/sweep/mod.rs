@@ -52,7 +52,7 @@ use std::path::PathBuf;
 /// not an error: it is recorded and the sweep goes on.
 #[derive(Debug, thiserror::Error)]
 pub enum SweepRunError {
-    #[error("{0}")]
+    #[error(transparent)]
     Sweep(#[from] SweepError),
     #[error("{file}: no case of the sweep can be loaded; the first: {message}")]
     NoValidCase { file: String, message: String },
@@ -72,7 +72,7 @@ pub enum SweepRunError {
     Busy { dir: PathBuf },
     #[error("{}: {message}", path.display())]
     Read { path: PathBuf, message: String },
-    #[error("writing {}: {source}", path.display())]
+    #[error("writing {}", path.display())]
     Write {
         path: PathBuf,
         #[source]

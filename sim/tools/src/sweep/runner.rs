@@ -12,6 +12,7 @@ use super::store::{
 use super::{Case, Sweep, SweepRunError};
 use crate::batch;
 use rayon::prelude::*;
+use sim::error_chain::ErrorChain;
 use sim::metrics::{FIGURES, Status, figure};
 use sim::record::write_atomically;
 use std::collections::BTreeMap;
@@ -151,7 +152,7 @@ pub fn run(sweep: &Sweep, opts: &Options) -> Result<SweepOutcome, SweepRunError>
     if let Some(e) = first_err {
         return Err(SweepRunError::NoValidCase {
             file: sweep.file.clone(),
-            message: e.to_string(),
+            message: ErrorChain(&e).to_string(),
         });
     }
     let fp = fingerprint(sweep, &cases)?;
@@ -290,7 +291,7 @@ fn run_case(sweep: &Sweep, case: &Case, fp: &str, dir: &Path, keep: bool) -> Cas
     };
     let run_dir = dir.join("runs").join(format!("{:06}", case.id));
     match sweep.scenario(case) {
-        Err(e) => record.error = Some(e.to_string()),
+        Err(e) => record.error = Some(ErrorChain(&e).to_string()),
         Ok(scenario) => match batch::run_one(&sweep.base, &scenario, &run_dir) {
             Err(e) => record.error = Some(e),
             Ok(summary) => {

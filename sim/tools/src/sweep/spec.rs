@@ -44,13 +44,13 @@ pub const MAX_CASES: usize = 100_000;
 /// Why a sweep file cannot be used. Every message names the file.
 #[derive(Debug, thiserror::Error)]
 pub enum SweepError {
-    #[error("{file}: cannot read the sweep file: {source}")]
+    #[error("{file}: cannot read the sweep file")]
     Read {
         file: String,
         #[source]
         source: std::io::Error,
     },
-    #[error("{0}")]
+    #[error(transparent)]
     Syntax(scenario::ScenarioError),
     #[error("{}", .problems.iter().map(|p| format!("{file}: {p}")).collect::<Vec<_>>().join("\n"))]
     Invalid {

@@ -155,7 +155,7 @@ pub(super) fn write_json<T: Serialize>(path: &Path, value: &T) -> Result<(), Swe
         RecordError::Io { path, source } => SweepRunError::Write { path, source },
         e => SweepRunError::Write {
             path: path.to_path_buf(),
-            source: std::io::Error::other(e.to_string()),
+            source: std::io::Error::other(sim::error_chain::ErrorChain(&e).to_string()),
         },
     })
 }

@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 /// Why a recording could not be read.
 #[derive(Debug, thiserror::Error)]
 pub enum ReadError {
-    #[error("{}: {source}", path.display())]
+    #[error("{}", path.display())]
     Open {
         path: PathBuf,
         source: std::io::Error,
