@@ -184,7 +184,7 @@ fn a_failed_run_leaves_a_readable_recording() {
     let (summary, dir) = recorded_run(&s, "chassis_recording_diverged");
     assert_eq!(summary.status, sim::metrics::Status::Failed);
     let failure = summary.failure.clone().unwrap_or_default();
-    assert!(failure.contains("fell through the ground"), "{failure}");
+    assert!(failure.contains("fell off the ground's edge"), "{failure}");
     let r = Recording::read(&dir.join("run.rrd")).expect("the recording reads back");
     assert!(r.has_footer);
     let (_, rows) = csv(&dir);
@@ -196,7 +196,7 @@ fn a_failed_run_leaves_a_readable_recording() {
     let events = r.events();
     let (t, text) = events.last().expect("events");
     assert!(
-        text.contains("run failed") && text.contains("fell through the ground"),
+        text.contains("run failed") && text.contains("fell off the ground's edge"),
         "{text}"
     );
     assert!((t - rows[rows.len() - 1][0]).abs() < 1e-9);
