@@ -5,9 +5,12 @@ use std::path::PathBuf;
 
 #[derive(Debug, thiserror::Error)]
 pub enum FmuError {
-    /// (The reason is in the message, not a source: error chains would print it twice.)
-    #[error("FMU {}: cannot read it: {error}", fmu.display())]
-    Read { fmu: PathBuf, error: std::io::Error },
+    #[error("FMU {}: cannot read it", fmu.display())]
+    Read {
+        fmu: PathBuf,
+        #[source]
+        error: std::io::Error,
+    },
     #[error("FMU {}: not a readable FMU archive: {message}", fmu.display())]
     Archive { fmu: PathBuf, message: String },
     #[error("FMU {}: FMI version {version} is not supported (FMI 2.0 and 3.0 are)", fmu.display())]
