@@ -5,7 +5,7 @@
 
 use super::figures::INDEX_LIMITS;
 use super::reference;
-use super::tables::{StaticRow, cylinder_range_cm};
+use super::statics::StaticRow;
 use super::{CaseRun, PLOT_STEP_S, find};
 use chassis_model::{Chassis, CylinderId, LegKind};
 use std::fmt::Write as _;
@@ -245,7 +245,7 @@ fn cylinders(s: &mut String, runs: &[CaseRun]) {
     let controlled: Vec<&CaseRun> = runs.iter().filter(|r| r.case.control != "none").collect();
     let ranges: Vec<(f64, f64)> = controlled
         .iter()
-        .filter_map(|r| cylinder_range_cm(r))
+        .filter_map(|r| r.cylinder_range_cm())
         .collect();
     let Some(&(lo0, hi0)) = ranges.first() else {
         return;

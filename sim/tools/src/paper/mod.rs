@@ -1,11 +1,13 @@
 //! The paper comparison (`chassis-sim report paper`): run the paper's cases
 //! (`scenarios/paper/`), plot them as the paper's figures (`figures`: a PNG and an SVG each)
 //! and write a markdown report with the paper's numbers (`reference`) beside this model's
-//! (`tables`).
+//! (`tables`), closing with where and why they differ (`discussion`); both read the shipped
+//! chassis' quasi-static speeds (`statics`).
 
 mod discussion;
 mod figures;
 mod reference;
+mod statics;
 mod tables;
 
 use crate::batch::{self, BatchError};
@@ -110,6 +112,19 @@ impl CaseRun {
             .get(channel)
             .map(|s| s.iter().copied().filter(|(t, _)| *t <= end).collect())
             .unwrap_or_default()
+    }
+
+    /// Least and greatest length of any cylinder up to the rollover, cm.
+    fn cylinder_range_cm(&self) -> Option<(f64, f64)> {
+        let mut lo = f64::INFINITY;
+        let mut hi = f64::NEG_INFINITY;
+        for id in CylinderId::ALL {
+            for (_, l) in self.until_rollover(&format!("cyl_{}_length_m", id.name())) {
+                lo = lo.min(l * 100.0);
+                hi = hi.max(l * 100.0);
+            }
+        }
+        (lo <= hi).then_some((lo, hi))
     }
 }
 

@@ -2,10 +2,10 @@
 //! what the differences mean. Every measured value in the text is taken from the runs (or from
 //! the shipped chassis, for its statics and strokes) when the report is written.
 
+use super::discussion::discussion;
 use super::reference;
+use super::statics::{StaticRow, statics};
 use super::{CaseRun, Figure, Reading, find};
-use chassis_model::steering::{SideSlope, TurnDirection, static_analysis};
-use chassis_model::{Chassis, CylinderId, Side};
 use std::fmt::Write as _;
 
 fn f3(v: Option<f64>) -> String {
@@ -17,52 +17,6 @@ fn rolled(r: &CaseRun) -> String {
         Some(t) => format!("rolls over at {t:.2} s"),
         None => "stays upright".to_owned(),
     }
-}
-
-/// Least and greatest length of any cylinder up to the rollover, cm.
-pub(super) fn cylinder_range_cm(r: &CaseRun) -> Option<(f64, f64)> {
-    let mut lo = f64::INFINITY;
-    let mut hi = f64::NEG_INFINITY;
-    for id in CylinderId::ALL {
-        for (_, l) in r.until_rollover(&format!("cyl_{}_length_m", id.name())) {
-            lo = lo.min(l * 100.0);
-            hi = hi.max(l * 100.0);
-        }
-    }
-    (lo <= hi).then_some((lo, hi))
-}
-
-/// One articulation angle of the shipped chassis' quasi-static analysis on the 30° slope.
-#[derive(Debug, Clone, Copy)]
-pub(super) struct StaticRow {
-    pub articulation_deg: f64,
-    /// The paper's bound m·v²/r·h = m·g·l on level ground, m/s.
-    pub level_m_s: Option<f64>,
-    /// The same with the slope's gravity, least over the support polygon, m/s.
-    pub slope_m_s: Option<f64>,
-    /// The CM's turning radius, m.
-    pub cm_radius_m: Option<f64>,
-}
-
-/// The quasi-static speeds of the shipped chassis (`chassis-sim static`) at 25° and 30°.
-fn statics() -> Vec<StaticRow> {
-    let Ok(chassis) = Chassis::default_asset() else {
-        return Vec::new();
-    };
-    let slope = SideSlope {
-        slope_rad: 30f64.to_radians(),
-        uphill: Side::Left,
-        gravity_m_s2: chassis_model::GRAVITY_M_S2,
-    };
-    static_analysis(&chassis, &slope, TurnDirection::Uphill, &[25.0, 30.0])
-        .into_iter()
-        .map(|r| StaticRow {
-            articulation_deg: r.articulation_deg,
-            level_m_s: r.v_level_paper_m_s,
-            slope_m_s: r.v_slope_polygon_m_s,
-            cm_radius_m: r.cm_radius_m,
-        })
-        .collect()
 }
 
 /// One reading's cell: the outcome, the least-stable edge, the speed given up and the cylinders'
@@ -137,29 +91,43 @@ fn both_readings(w: &mut String, readings: &[(Reading, sim::metrics::Summary)]) 
     w.push('\n');
 }
 
+/// The report: the introduction, the numbers side by side, both readings of the paper's
+/// speeds, the figures, and where and why this model differs.
 pub(super) fn markdown(
     runs: &[CaseRun],
     readings: &[(Reading, sim::metrics::Summary)],
     figures: &[Figure],
 ) -> String {
+    let statics = statics();
     let mut m = String::new();
-    let w = &mut m;
-    // The scenarios' own values, so the text follows the files.
-    let list = |mut v: Vec<f64>| {
-        v.sort_by(f64::total_cmp);
-        v.dedup();
-        v.iter()
-            .map(|x| x.to_string())
-            .collect::<Vec<_>>()
-            .join(" or ")
-    };
-    let slope = list(runs.iter().map(|r| r.slope_deg).collect());
-    let rate = list(
+    introduction(&mut m, runs);
+    side_by_side(&mut m, runs, &statics);
+    both_readings(&mut m, readings);
+    figure_list(&mut m, figures);
+    m.push_str(&discussion(runs, &statics));
+    m
+}
+
+/// The scenarios' values, sorted and each once: `30` or `25 or 30`.
+fn either(mut v: Vec<f64>) -> String {
+    v.sort_by(f64::total_cmp);
+    v.dedup();
+    v.iter()
+        .map(|x| x.to_string())
+        .collect::<Vec<_>>()
+        .join(" or ")
+}
+
+/// The title and where the numbers come from, with the scenarios' own slope and turn, so the
+/// text follows the files.
+fn introduction(w: &mut String, runs: &[CaseRun]) {
+    let slope = either(runs.iter().map(|r| r.slope_deg).collect());
+    let rate = either(
         runs.iter()
             .filter_map(|r| r.articulation_rate_deg_s)
             .collect(),
     );
-    let start = list(runs.iter().filter_map(|r| r.turn_start_s).collect());
+    let start = either(runs.iter().filter_map(|r| r.turn_start_s).collect());
     let _ = writeln!(
         w,
         "# The paper's manoeuvres in this model\n\n\
@@ -170,8 +138,21 @@ pub(super) fn markdown(
          ours from this Rapier model of the same machine, with the values the paper leaves out \
          assumed as the chassis file documents. Do not edit by hand: run the command again.\n"
     );
+}
+
+/// The table of the paper's numbers beside this model's: the open loop, the controlled runs,
+/// the cylinder lengths and the quasi-static bounds.
+fn side_by_side(w: &mut String, runs: &[CaseRun], statics: &[StaticRow]) {
     let _ = writeln!(w, "## The numbers side by side\n");
     let _ = writeln!(w, "| case | paper | this model |\n|---|---|---|");
+    open_loop_rows(w, runs);
+    controlled_rows(w, runs);
+    cylinder_row(w, runs);
+    statics_rows(w, statics);
+}
+
+/// Each open-loop case: the paper's outcome, ours and the least indices.
+fn open_loop_rows(w: &mut String, runs: &[CaseRun]) {
     for art in [30, 25] {
         let speeds: &[u32] = if art == 30 { &[5, 6, 7, 8, 9] } else { &[8, 9] };
         for &v in speeds {
@@ -195,6 +176,11 @@ pub(super) fn markdown(
             );
         }
     }
+}
+
+/// Each 9 m/s case under PID and fuzzy control: the outcome, how much later than the open
+/// loop it rolls over, the least index.
+fn controlled_rows(w: &mut String, runs: &[CaseRun]) {
     for art in [25, 30] {
         let paper_min = reference::controlled_min_index(art).map_or("–", |r| r.said);
         for control in ["pid", "fuzzy"] {
@@ -213,12 +199,16 @@ pub(super) fn markdown(
             );
         }
     }
+}
+
+/// The cylinders' length ranges under control, the paper's and ours.
+fn cylinder_row(w: &mut String, runs: &[CaseRun]) {
     let ranges: Vec<String> = ["pid", "fuzzy"]
         .iter()
         .flat_map(|c| [25, 30].map(|a| (a, *c)))
         .filter_map(|(a, c)| {
             let r = find(runs, a, 9, c)?;
-            let (lo, hi) = cylinder_range_cm(r)?;
+            let (lo, hi) = r.cylinder_range_cm()?;
             Some(format!("{a}° {c}: {lo:.1}..{hi:.1}"))
         })
         .collect();
@@ -235,25 +225,24 @@ pub(super) fn markdown(
         paper_ranges.join("; "),
         ranges.join("; ")
     );
-    let statics = statics();
-    let level: Vec<String> = statics
-        .iter()
-        .filter_map(|r| {
-            Some(format!(
-                "{:.2} m/s at {:.0}°",
-                r.level_m_s?, r.articulation_deg
-            ))
-        })
-        .collect();
-    let slope: Vec<String> = statics
-        .iter()
-        .filter_map(|r| {
-            Some(format!(
-                "{:.2} m/s at {:.0}°",
-                r.slope_m_s?, r.articulation_deg
-            ))
-        })
-        .collect();
+}
+
+/// The quasi-static bounds, on level ground (the paper's) and with the slope's gravity.
+fn statics_rows(w: &mut String, statics: &[StaticRow]) {
+    let at_angle = |speed: fn(&StaticRow) -> Option<f64>| -> Vec<String> {
+        statics
+            .iter()
+            .filter_map(|r| {
+                Some(format!(
+                    "{:.2} m/s at {:.0}°",
+                    speed(r)?,
+                    r.articulation_deg
+                ))
+            })
+            .collect()
+    };
+    let level = at_angle(|r| r.level_m_s);
+    let slope = at_angle(|r| r.slope_m_s);
     let _ = writeln!(
         w,
         "| quasi-static bound m·v²/r·h = m·g·l, level ground | 8.3 m/s | {} |\n\
@@ -261,7 +250,10 @@ pub(super) fn markdown(
         level.join(", "),
         slope.join(", ")
     );
-    both_readings(w, readings);
+}
+
+/// Each figure with its caption and a link to its SVG.
+fn figure_list(w: &mut String, figures: &[Figure]) {
     let _ = writeln!(
         w,
         "## Figures\n\nEach figure is written twice, as the PNG shown here and as an SVG beside \
@@ -278,6 +270,4 @@ pub(super) fn markdown(
             svg.display()
         );
     }
-    w.push_str(&super::discussion::discussion(runs, &statics));
-    m
 }
