@@ -27,18 +27,39 @@ pub struct Context<'a> {
 
 /// The summary of one run as text, one figure a line, ending in a newline.
 pub fn describe(summary: &Summary, cx: &Context<'_>) -> String {
-    let mut text = String::new();
     let s = cx.scenario;
-    let _ = writeln!(text, "{}: {}", s.name, cx.source);
-    let _ = writeln!(text, "{}", verdict_line(summary, s));
-    let mut row = |label: &str, value: String| {
-        let _ = writeln!(text, "  {label:<24} {value}");
-    };
-    let uphill = s.terrain.uphill_side();
-    let downhill = uphill.opposite();
+    let mut rows = Rows::default();
+    let _ = writeln!(rows.text, "{}: {}", s.name, cx.source);
+    let _ = writeln!(rows.text, "{}", verdict_line(summary, s));
+    stability(&mut rows, summary, cx);
+    liftoffs(&mut rows, summary, s);
+    cylinders(&mut rows, summary, cx.chassis);
+    motion(&mut rows, summary);
+    manoeuvre_figures(&mut rows, summary);
+    run_figures(&mut rows, summary, &cx.files);
+    rows.text
+}
+
+/// The text so far, a figure a line under the verdict.
+#[derive(Debug, Default)]
+struct Rows {
+    text: String,
+}
+
+impl Rows {
+    /// `  label                    value`: the labels in one column.
+    fn row(&mut self, label: &str, value: String) {
+        let _ = writeln!(self.text, "  {label:<24} {value}");
+    }
+}
+
+/// The least stable index of the whole machine, with its tilt axis, and of the support
+/// polygon, with its edge.
+fn stability(rows: &mut Rows, summary: &Summary, cx: &Context<'_>) {
+    let downhill = cx.scenario.terrain.uphill_side().opposite();
     if let Some(i) = summary.min_index {
         let axis = cx.chassis.tilt_axis(downhill).map(|t| t.number);
-        row(
+        rows.row(
             "least stable index",
             format!(
                 "{i:.3} (γ = {:.1}°) at {}, whole machine about the {}-{} axis",
@@ -54,7 +75,7 @@ pub fn describe(summary: &Summary, cx: &Context<'_>) -> String {
             .min_index_polygon_edge
             .as_deref()
             .map_or(String::new(), |e| format!(", edge {e}"));
-        row(
+        rows.row(
             "least polygon index",
             format!(
                 "{i:.3} (γ = {:.1}°) at {}{edge}",
@@ -63,14 +84,21 @@ pub fn describe(summary: &Summary, cx: &Context<'_>) -> String {
             ),
         );
     }
+}
+
+/// The first lift-off, the first downhill and the first after the turn starts, and how long
+/// each tyre was unloaded.
+fn liftoffs(rows: &mut Rows, summary: &Summary, s: &Scenario) {
+    let uphill = s.terrain.uphill_side();
+    let downhill = uphill.opposite();
     let events = &summary.liftoff_events;
-    row("first lift-off", liftoff(first(events, |_| true), uphill));
-    row(
+    rows.row("first lift-off", liftoff(first(events, |_| true), uphill));
+    rows.row(
         "first downhill lift-off",
         liftoff(first(events, |e| tyre(e).side == downhill), uphill),
     );
     if let Manoeuvre::DriveTurn(d) = &s.manoeuvre {
-        row(
+        rows.row(
             "first after turn start",
             format!(
                 "{} (the turn starts at {:.2} s)",
@@ -86,15 +114,20 @@ pub fn describe(summary: &Summary, cx: &Context<'_>) -> String {
         .map(|(t, f)| format!("tyre {} {:.0} %", t.number, 100.0 * f))
         .collect();
     if !unloaded.is_empty() {
-        row("time unloaded", unloaded.join(", "));
+        rows.row("time unloaded", unloaded.join(", "));
     }
+}
+
+/// The peak cylinder force against the thrust rating, and the cylinders' lengths with the
+/// least stroke left.
+fn cylinders(rows: &mut Rows, summary: &Summary, chassis: &Chassis) {
     if let Some(f) = summary.max_cylinder_force_n {
-        let rating = cx.chassis.ratings().max_push_n;
+        let rating = chassis.ratings().max_push_n;
         let which = summary
             .max_cylinder_force_cylinder
             .as_deref()
             .map_or(String::new(), |c| format!(" ({})", c.replace('_', " ")));
-        row(
+        rows.row(
             "peak cylinder force",
             format!(
                 "{:.1} kN{which}, {:.0} % of the {:.0} kN thrust rating",
@@ -111,31 +144,43 @@ pub fn describe(summary: &Summary, cx: &Context<'_>) -> String {
                 r * 1e3
             )
         });
-        row(
+        rows.row(
             "cylinder lengths",
             format!("{:.1}..{:.1} cm{reserve}", lo * 100.0, hi * 100.0),
         );
     }
+}
+
+/// The largest articulation and the speed given up in the turn.
+fn motion(rows: &mut Rows, summary: &Summary) {
     if let Some(a) = summary.max_abs_articulation_deg {
-        row("largest articulation", format!("{a:.1}°"));
+        rows.row("largest articulation", format!("{a:.1}°"));
     }
     if let Some(v) = summary.speed_given_up_m_s {
-        row(
+        rows.row(
             "speed given up",
             format!("{v:.2} m/s below the manoeuvre's speed at most, after the turn starts"),
         );
     }
+}
+
+/// What the tilt table and the steady circle measure, where the manoeuvre is one of them.
+fn manoeuvre_figures(rows: &mut Rows, summary: &Summary) {
     if let Some(d) = summary.tilt_liftoff_deg {
-        row("tilt table lift-off", format!("{d:.2}°"));
+        rows.row("tilt table lift-off", format!("{d:.2}°"));
     }
     if let Some(d) = summary.tilt_tip_deg {
-        row("tilt table tip", format!("{d:.2}°"));
+        rows.row("tilt table tip", format!("{d:.2}°"));
     }
     if let Some(v) = summary.circle_liftoff_speed_m_s {
-        row("circle lift-off speed", format!("{v:.2} m/s"));
+        rows.row("circle lift-off speed", format!("{v:.2} m/s"));
     }
+}
+
+/// How fast the run went and the files it wrote.
+fn run_figures(rows: &mut Rows, summary: &Summary, files: &[PathBuf]) {
     if let (Some(rt), Some(sps)) = (summary.realtime_factor, summary.steps_per_s) {
-        row(
+        rows.row(
             "speed",
             format!(
                 "{rt:.1}× real time ({sps:.0} steps/s, {} steps)",
@@ -143,9 +188,8 @@ pub fn describe(summary: &Summary, cx: &Context<'_>) -> String {
             ),
         );
     }
-    let files: Vec<String> = cx.files.iter().map(|f| f.display().to_string()).collect();
-    row("files", files.join(", "));
-    text
+    let files: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
+    rows.row("files", files.join(", "));
 }
 
 /// The first line: the run's outcome and its cause.
