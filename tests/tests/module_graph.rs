@@ -1,12 +1,18 @@
-//! Dependencies between the top-level modules of every crate of the workspace run one way: no
-//! module reaches, through `crate::` or `super::` paths, a module that reaches back to it. A
-//! circle (the harness taking a constant from the sweeps, the sweeps a function from the harness)
-//! makes the modules one piece that can only be understood, tested and moved together; this test
-//! keeps new ones out.
+//! Dependencies run one way, between the top-level modules of every crate of the workspace and
+//! between the files of each crate: no module or file reaches, through `crate::`, `super::`,
+//! `self::` or a child module's paths, one that reaches back to it. A circle (the harness taking
+//! a constant from the sweeps, the sweeps a function from the harness; the report's tables
+//! calling its discussion, the discussion reading the tables' rows) makes the pieces one piece
+//! that can only be understood, tested and moved together; this test keeps new ones out.
 //!
 //! It reads the sources as text: the top-level modules are the `mod` lines of each crate root,
 //! and every path in code (not comments) that starts at the crate root, `crate::a` or enough
 //! `super::` to climb there, is an edge to `a`. Test code counts too.
+//!
+//! Between files, each path is followed to the file of the deepest module it names, and on
+//! through that file's `pub use` of the item, so a name re-exported by a `mod.rs` leads to the
+//! file that defines it. A file's uses of the modules that contain it (its `mod.rs`, the crate
+//! root) are left out: those hold what all their files share and use those files in turn.
 
 use chassis_tests::repo;
 use std::collections::{BTreeMap, BTreeSet};
@@ -22,6 +28,10 @@ const CRATE_ROOTS: [&str; 5] = [
 ];
 
 type Graph = BTreeMap<String, BTreeSet<String>>;
+
+/// A path's segments, with a name it is bound to: its alias (`as`) in a use tree, the name a
+/// `pub use` re-exports it as in a file's paths.
+type PathUse = (Vec<String>, Option<String>);
 
 /// Code without comments and without the contents of string and char literals.
 fn code_only(text: &str) -> String {
@@ -316,6 +326,384 @@ fn find_circle(graph: &Graph) -> Option<Vec<String>> {
     graph
         .keys()
         .find_map(|m| visit(m, graph, &mut Vec::new(), &mut done))
+}
+
+/// One source file of a crate: its path in the repository, the module it holds
+/// (`["paper", "tables"]`), the modules it declares in files of their own, and its code without
+/// comments and literals.
+struct SourceFile {
+    path: String,
+    module: Vec<String>,
+    children: BTreeSet<String>,
+    code: String,
+}
+
+/// The modules a file's code declares in files of their own (`mod x;`, whatever comes before).
+fn file_modules(code: &str) -> BTreeSet<String> {
+    let bytes = code.as_bytes();
+    code.match_indices("mod ")
+        .filter(|&(i, _)| i == 0 || !(bytes[i - 1].is_ascii_alphanumeric() || bytes[i - 1] == b'_'))
+        .filter_map(|(i, _)| {
+            let after = code[i + 4..].trim_start();
+            let name = identifier(after);
+            let declared = !name.is_empty() && after[name.len()..].trim_start().starts_with(';');
+            declared.then(|| name.to_owned())
+        })
+        .collect()
+}
+
+/// Every file of the crate whose root is `root`, found through the `mod x;` lines: `x.rs` or
+/// `x/mod.rs` in the folder of a `lib.rs`, `main.rs` or `mod.rs`, in `a/` for a file `a.rs`.
+fn crate_files(root: &str) -> Vec<SourceFile> {
+    let mut files = Vec::new();
+    let mut pending = vec![(root.to_owned(), Vec::new())];
+    while let Some((path, module)) = pending.pop() {
+        let text = std::fs::read_to_string(repo(&path)).unwrap_or_else(|e| panic!("{path}: {e}"));
+        let code = code_only(&text);
+        let (folder, name) = path.rsplit_once('/').expect("a file in a folder");
+        let dir = match name {
+            "lib.rs" | "main.rs" | "mod.rs" => folder.to_owned(),
+            _ => path.trim_end_matches(".rs").to_owned(),
+        };
+        let children = file_modules(&code);
+        for child in &children {
+            let file = [format!("{dir}/{child}.rs"), format!("{dir}/{child}/mod.rs")]
+                .into_iter()
+                .find(|f| repo(f).is_file())
+                .unwrap_or_else(|| panic!("{path}: no file for `mod {child};`"));
+            let mut m = module.clone();
+            m.push(child.clone());
+            pending.push((file, m));
+        }
+        files.push(SourceFile {
+            path,
+            module,
+            children,
+            code,
+        });
+    }
+    files.sort_by(|a, b| a.path.cmp(&b.path));
+    files
+}
+
+fn skip_space(s: &str, at: usize) -> usize {
+    at + (s[at..].len() - s[at..].trim_start().len())
+}
+
+/// The paths of a use tree, or of a path in code, at the start of `s`: their segments, each
+/// with the name it is bound to where renamed (`as`), and the bytes they span (0: none there).
+/// A glob ends its path with no segment for the `*`.
+fn use_tree(s: &str) -> (Vec<PathUse>, usize) {
+    let at = skip_space(s, 0);
+    let rest = &s[at..];
+    if rest.starts_with('*') {
+        return (vec![(Vec::new(), None)], at + 1);
+    }
+    if rest.starts_with('{') {
+        let (mut paths, mut at) = (Vec::new(), at + 1);
+        loop {
+            at = skip_space(s, at);
+            if s[at..].starts_with('}') {
+                return (paths, at + 1);
+            }
+            if s[at..].starts_with(',') {
+                at += 1;
+                continue;
+            }
+            let (inner, used) = use_tree(&s[at..]);
+            if used == 0 {
+                return (paths, at);
+            }
+            paths.extend(inner);
+            at += used;
+        }
+    }
+    let name = identifier(rest);
+    if name.is_empty() {
+        return (Vec::new(), 0);
+    }
+    let end = at + name.len();
+    let next = skip_space(s, end);
+    if let Some(tail) = s[next..].strip_prefix("::") {
+        let (tails, used) = use_tree(tail);
+        if used > 0 {
+            let paths = tails
+                .into_iter()
+                .map(|(mut p, alias)| {
+                    p.insert(0, name.to_owned());
+                    (p, alias)
+                })
+                .collect();
+            return (paths, next + 2 + used);
+        }
+    }
+    if s[next..].starts_with("as ") {
+        let alias_at = skip_space(s, next + 3);
+        let alias = identifier(&s[alias_at..]);
+        return (
+            vec![(vec![name.to_owned()], Some(alias.to_owned()))],
+            alias_at + alias.len(),
+        );
+    }
+    (vec![(vec![name.to_owned()], None)], end)
+}
+
+/// A path written in module `scope` (`file` the module of its file, `children` the modules
+/// that file declares) as a path from the crate root, or `None` when it leaves the crate (a
+/// dependency, `std`) or names something local.
+fn absolute(
+    path: &[String],
+    scope: &[String],
+    file: &SourceFile,
+    in_inline: bool,
+) -> Option<Vec<String>> {
+    let first = path.first()?;
+    let mut out = match first.as_str() {
+        "crate" => Vec::new(),
+        "self" => scope.to_vec(),
+        "super" => {
+            let up = path.iter().take_while(|s| *s == "super").count();
+            let mut out = scope.get(..scope.len().checked_sub(up)?)?.to_vec();
+            out.extend(path[up..].iter().filter(|s| *s != "self").cloned());
+            return Some(out);
+        }
+        child if !in_inline && file.children.contains(child) => {
+            let mut out = file.module.clone();
+            out.push(child.to_owned());
+            out
+        }
+        _ => return None,
+    };
+    out.extend(path[1..].iter().filter(|s| *s != "self").cloned());
+    Some(out)
+}
+
+/// Every path from the crate root that a file's code writes, each with the name it re-exports
+/// when it is a `pub use` of the file's own module.
+fn file_paths(file: &SourceFile) -> Vec<PathUse> {
+    let code = file.code.as_str();
+    let bytes = code.as_bytes();
+    let mut found = Vec::new();
+    // Inline modules (`mod tests {`): their names and the brace depth they open at.
+    let mut inline: Vec<(String, usize)> = Vec::new();
+    let mut braces = 0usize;
+    let mut i = 0;
+    while i < code.len() {
+        let rest = &code[i..];
+        let word_start = i == 0 || !(bytes[i - 1].is_ascii_alphanumeric() || bytes[i - 1] == b'_');
+        let after_colons = code[..i].ends_with("::");
+        if word_start && !after_colons {
+            let word = identifier(rest);
+            if word == "mod" {
+                let after = rest[3..].trim_start();
+                let name = identifier(after);
+                if after[name.len()..].trim_start().starts_with('{') {
+                    inline.push((name.to_owned(), braces));
+                }
+            }
+            let in_use = word == "use";
+            let tree_at = if in_use { 3 } else { 0 };
+            let is_path = in_use || rest[word.len()..].trim_start().starts_with("::");
+            if is_path && !word.is_empty() {
+                let reexport = in_use && inline.is_empty() && is_pub(&code[..i]);
+                let (paths, used) = use_tree(&rest[tree_at..]);
+                let scope: Vec<String> = file
+                    .module
+                    .iter()
+                    .chain(inline.iter().map(|(m, _)| m))
+                    .cloned()
+                    .collect();
+                for (path, alias) in paths {
+                    let Some(to) = absolute(&path, &scope, file, !inline.is_empty()) else {
+                        continue;
+                    };
+                    let glob = path.last().is_none_or(|s| s == "*");
+                    let name = match (reexport, alias) {
+                        (true, Some(alias)) => Some(alias),
+                        (true, None) if !glob => to.last().cloned(),
+                        _ => None,
+                    };
+                    found.push((to, name));
+                }
+                if used > 0 {
+                    i += tree_at + used;
+                    continue;
+                }
+            }
+        }
+        match bytes[i] {
+            b'{' => braces += 1,
+            b'}' => {
+                braces = braces.saturating_sub(1);
+                if inline.last().is_some_and(|(_, at)| *at == braces) {
+                    inline.pop();
+                }
+            }
+            _ => {}
+        }
+        i += rest.chars().next().map_or(1, char::len_utf8);
+    }
+    found
+}
+
+/// Whether the code before a `use` makes it public (`pub`, `pub(crate)`, `pub(super)`).
+fn is_pub(before: &str) -> bool {
+    let before = before.trim_end();
+    let before = match before.strip_suffix(')') {
+        Some(b) => b.rfind("pub(").map_or(before, |k| &b[..k + 3]),
+        None => before,
+    };
+    before
+        .strip_suffix("pub")
+        .is_some_and(|b| !b.ends_with(|c: char| c.is_ascii_alphanumeric() || c == '_'))
+}
+
+/// The graph of one crate's files: an edge from each file to the files its paths lead to,
+/// followed through re-exports, leaving out the files of the modules that contain it.
+fn file_graph(files: &[SourceFile]) -> Graph {
+    let by_module: BTreeMap<&[String], usize> = files
+        .iter()
+        .enumerate()
+        .map(|(k, f)| (f.module.as_slice(), k))
+        .collect();
+    let paths: Vec<Vec<PathUse>> = files.iter().map(file_paths).collect();
+    let reexports: Vec<BTreeMap<&str, &[String]>> = paths
+        .iter()
+        .map(|p| {
+            p.iter()
+                .filter_map(|(to, name)| Some((name.as_deref()?, to.as_slice())))
+                .collect()
+        })
+        .collect();
+    // The file a path leads to: the deepest module it names, then on through that file's
+    // re-export of the next name, if it has one.
+    let file_of = |path: &[String]| -> Option<usize> {
+        let mut path = path.to_vec();
+        let mut at = None;
+        for _ in 0..8 {
+            let depth = (0..=path.len())
+                .rev()
+                .find(|&k| by_module.contains_key(&path[..k]))?;
+            let file = by_module[&path[..depth]];
+            at = Some(file);
+            let next = path
+                .get(depth)
+                .and_then(|name| reexports[file].get(name.as_str()));
+            let Some(&target) = next else {
+                break;
+            };
+            let mut followed = target.to_vec();
+            followed.extend_from_slice(&path[depth + 1..]);
+            path = followed;
+        }
+        at
+    };
+    let mut graph = Graph::new();
+    for (k, file) in files.iter().enumerate() {
+        let edges = paths[k]
+            .iter()
+            .filter_map(|(to, _)| file_of(to))
+            .filter(|&t| t != k && !file.module.starts_with(&files[t].module))
+            .map(|t| files[t].path.clone())
+            .collect();
+        graph.insert(file.path.clone(), edges);
+    }
+    graph
+}
+
+/// Pairs of files that still use each other, each while it is being taken apart. An entry
+/// leaves out both files' edges to each other; one whose files no longer use each other fails
+/// the test, so it is deleted as soon as the circle is gone.
+const CIRCLES_BEING_REMOVED: [(&str, &str); 1] = [
+    // The sweep's results table builds the stability map's grid in results.rs and draws it
+    // through map.rs, which takes the grid's types back from results.rs.
+    (
+        "sim/tools/src/sweep/map.rs",
+        "sim/tools/src/sweep/results.rs",
+    ),
+];
+
+#[test]
+fn no_crate_has_a_circle_between_its_files() {
+    let mut allowed_seen = BTreeSet::new();
+    for root in CRATE_ROOTS {
+        let mut graph = file_graph(&crate_files(root));
+        for (a, b) in CIRCLES_BEING_REMOVED {
+            let uses =
+                |from: &str, to: &str, g: &Graph| g.get(from).is_some_and(|e| e.contains(to));
+            if uses(a, b, &graph) && uses(b, a, &graph) {
+                allowed_seen.insert((a, b));
+            }
+            for (from, to) in [(a, b), (b, a)] {
+                if let Some(edges) = graph.get_mut(from) {
+                    edges.remove(to);
+                }
+            }
+        }
+        if let Some(circle) = find_circle(&graph) {
+            panic!("{root}: the files {} use each other", circle.join(" -> "));
+        }
+    }
+    for (a, b) in CIRCLES_BEING_REMOVED {
+        assert!(
+            allowed_seen.contains(&(a, b)),
+            "{a} and {b} no longer use each other: delete their entry in CIRCLES_BEING_REMOVED"
+        );
+    }
+}
+
+/// A crate of four files in memory: `lib.rs` declaring `a`, whose `mod.rs` declares `b` and
+/// `c` and re-exports `c`'s `Thing`.
+fn synthetic_crate(c_code: &str) -> Vec<SourceFile> {
+    let file = |path: &str, module: &[&str], children: &[&str], code: &str| SourceFile {
+        path: path.to_owned(),
+        module: module.iter().map(|s| (*s).to_owned()).collect(),
+        children: children.iter().map(|s| (*s).to_owned()).collect(),
+        code: code_only(code),
+    };
+    vec![
+        file("lib.rs", &[], &["a"], "pub mod a;"),
+        file(
+            "a/mod.rs",
+            &["a"],
+            &["b", "c"],
+            "mod b;\nmod c;\npub use c::Thing;\npub fn run() { b::step(); }",
+        ),
+        file(
+            "a/b.rs",
+            &["a", "b"],
+            &[],
+            "use super::{Thing, run};\npub fn step() -> Thing { Thing }",
+        ),
+        file("a/c.rs", &["a", "c"], &[], c_code),
+    ]
+}
+
+/// The file graph sees what the rules above say: a name re-exported by `mod.rs` leads to its
+/// file, a file's uses of its own `mod.rs` are left out, and a circle between two files is
+/// found and named.
+#[test]
+fn the_file_graph_finds_a_circle_between_two_files() {
+    let one_way = file_graph(&synthetic_crate("pub struct Thing;"));
+    assert_eq!(one_way["a/b.rs"], ["a/c.rs".to_owned()].into());
+    assert_eq!(
+        one_way["a/mod.rs"],
+        ["a/b.rs".to_owned(), "a/c.rs".to_owned()].into()
+    );
+    assert_eq!(find_circle(&one_way), None);
+    // The re-exported type's file calls back into the file that uses it.
+    let circle = file_graph(&synthetic_crate(
+        "pub struct Thing;\nimpl Thing { fn again() { crate::a::b::step(); } }",
+    ));
+    assert_eq!(
+        find_circle(&circle),
+        Some(["a/b.rs", "a/c.rs", "a/b.rs"].map(String::from).to_vec())
+    );
+    // A comment or a string naming the other file is no edge.
+    let quoted = file_graph(&synthetic_crate(
+        "pub struct Thing; // super::b::step\nconst S: &str = \"super::b::step\";",
+    ));
+    assert_eq!(find_circle(&quoted), None);
 }
 
 #[test]
