@@ -114,60 +114,99 @@ pub struct SweepOutcome {
 }
 
 /// Run the sweep into `opts.out_dir`, skipping cases already finished there.
+///
+/// The stages, in order: the cases selected (a shard or the ids asked for), probed for one that
+/// loads, the folder claimed (fingerprint, lock, `sweep.json`), the cases already recorded
+/// there set aside, the rest run on the pool, the tables and the map written, the outcome
+/// counted.
 pub fn run(sweep: &Sweep, opts: &Options) -> Result<SweepOutcome, SweepRunError> {
     let started = Instant::now();
     let cases = sweep.cases()?;
-    let selected: Vec<&Case> = match &opts.only {
-        Some(ids) => {
-            let mut picked = Vec::new();
-            for &id in ids {
-                let c = cases.get(id).ok_or(SweepRunError::NoSuchCase {
+    let selected = select(&cases, opts)?;
+    probe(sweep, &selected)?;
+    let fp = fingerprint(sweep, &cases)?;
+    let dir = &opts.out_dir;
+    let _lock = lock_dir(dir)?;
+    prepare_dir(dir, &manifest(sweep, &cases, &fp))?;
+    let mut plan = resume(dir, &fp, &selected, opts)?;
+    let done = std::mem::take(&mut plan.done);
+    let state = run_pool(sweep, opts, &fp, &plan, done)?;
+    let outputs = write_final_outputs(dir, &state.records, opts)?;
+    Ok(outcome(&selected, &plan, &state, outputs, started))
+}
+
+/// The cases asked for by id (each must exist), or those of the shard (all without one).
+fn select<'a>(cases: &'a [Case], opts: &Options) -> Result<Vec<&'a Case>, SweepRunError> {
+    match &opts.only {
+        Some(ids) => ids
+            .iter()
+            .map(|&id| {
+                cases.get(id).ok_or(SweepRunError::NoSuchCase {
                     id,
                     count: cases.len(),
-                })?;
-                picked.push(c);
-            }
-            picked
-        }
-        None => cases
+                })
+            })
+            .collect(),
+        None => Ok(cases
             .iter()
             .filter(|c| opts.shard.is_none_or(|s| s.holds(c.id)))
-            .collect(),
-    };
-    // A sweep none of whose cases loads is a wrong sweep file, not a set of failed cases.
-    // One pass: stop at the first case that loads, keep the first error otherwise.
+            .collect()),
+    }
+}
+
+/// A sweep none of whose cases loads is a wrong sweep file, not a set of failed cases. One
+/// pass: stop at the first case that loads, keep the first error otherwise.
+fn probe(sweep: &Sweep, selected: &[&Case]) -> Result<(), SweepRunError> {
     let mut first_err = None;
-    for c in &selected {
+    for c in selected {
         match sweep.scenario(c) {
-            Ok(_) => {
-                first_err = None;
-                break;
-            }
+            Ok(_) => return Ok(()),
             Err(e) => {
                 first_err.get_or_insert(e);
             }
         }
     }
-    if let Some(e) = first_err {
-        return Err(SweepRunError::NoValidCase {
+    match first_err {
+        Some(e) => Err(SweepRunError::NoValidCase {
             file: sweep.file.clone(),
             message: e.to_string(),
-        });
+        }),
+        None => Ok(()),
     }
-    let fp = fingerprint(sweep, &cases)?;
-    let manifest = Manifest {
+}
+
+/// The folder's `sweep.json` for this sweep.
+fn manifest(sweep: &Sweep, cases: &[Case], fp: &str) -> Manifest {
+    Manifest {
         format: FORMAT,
-        fingerprint: fp.clone(),
+        fingerprint: fp.to_owned(),
         case_count: cases.len(),
         sweep: sweep.clone(),
-    };
-    let dir = &opts.out_dir;
-    let _lock = lock_dir(dir)?;
-    prepare_dir(dir, &manifest)?;
+    }
+}
 
-    let mut done = read_records(dir, &fp)?;
-    // Cases asked for by id run again (to look at their run folders); others run once.
-    let is_done = |id: usize, done: &BTreeMap<usize, CaseRecord>| {
+/// What is left to run, and what the folder already holds.
+struct Plan<'a> {
+    /// The folder's records of this sweep, less those about to run again (taken by the pool).
+    done: BTreeMap<usize, CaseRecord>,
+    /// The cases to run now.
+    todo: Vec<&'a Case>,
+    /// Selected cases already recorded, not run again.
+    skipped: usize,
+    /// Selected cases left for later by `max_cases`.
+    left: usize,
+}
+
+/// The folder's records read back: cases asked for by id run again (to look at their run
+/// folders), failed ones again with `retry_failed`, others once; `max_cases` leaves the rest.
+fn resume<'a>(
+    dir: &Path,
+    fp: &str,
+    selected: &[&'a Case],
+    opts: &Options,
+) -> Result<Plan<'a>, SweepRunError> {
+    let mut done = read_records(dir, fp)?;
+    let is_done = |id: usize| {
         opts.only.is_none()
             && done
                 .get(&id)
@@ -176,7 +215,7 @@ pub fn run(sweep: &Sweep, opts: &Options) -> Result<SweepOutcome, SweepRunError>
     let mut todo: Vec<&Case> = selected
         .iter()
         .copied()
-        .filter(|c| !is_done(c.id, &done))
+        .filter(|c| !is_done(c.id))
         .collect();
     let skipped = selected.len() - todo.len();
     let left = opts.max_cases.map_or(0, |m| todo.len().saturating_sub(m));
@@ -186,8 +225,25 @@ pub fn run(sweep: &Sweep, opts: &Options) -> Result<SweepOutcome, SweepRunError>
             done.remove(&c.id);
         }
     }
+    Ok(Plan {
+        done,
+        todo,
+        skipped,
+        left,
+    })
+}
 
-    let progress = progress::view(opts.progress, todo.len(), skipped);
+/// Run the plan's cases on `opts.jobs` threads, each record written as it finishes and the
+/// results table rewritten while that stays cheap; every record of the folder at the end.
+fn run_pool(
+    sweep: &Sweep,
+    opts: &Options,
+    fp: &str,
+    plan: &Plan<'_>,
+    done: BTreeMap<usize, CaseRecord>,
+) -> Result<State, SweepRunError> {
+    let dir = &opts.out_dir;
+    let progress = progress::view(opts.progress, plan.todo.len(), plan.skipped);
     let state = Mutex::new(State {
         records: done,
         failed: 0,
@@ -197,72 +253,78 @@ pub fn run(sweep: &Sweep, opts: &Options) -> Result<SweepOutcome, SweepRunError>
         write_cost: std::time::Duration::ZERO,
     });
     let work = |case: &&Case| {
-        let record = run_case(sweep, case, &fp, dir, opts.keep_runs || opts.only.is_some());
-        let path = record_path(dir, case.id);
-        let written = serde_json::to_vec_pretty(&record)
-            .map_err(std::io::Error::other)
-            .and_then(|bytes| write_atomically(&path, &bytes));
+        let record = run_case(sweep, case, fp, dir, opts.keep_runs || opts.only.is_some());
+        let written = write_record(dir, &record);
         let mut st = state
             .lock()
             .unwrap_or_else(std::sync::PoisonError::into_inner);
-        if let Err(source) = written {
-            st.write_error
-                .get_or_insert(SweepRunError::Write { path, source });
+        if let Err(e) = written {
+            st.write_error.get_or_insert(e);
             return;
         }
-        match record.status {
-            CaseStatus::Ok => {}
-            CaseStatus::Failed => st.failed += 1,
-            CaseStatus::Error => st.errors += 1,
-        }
         progress::finished(&progress, sweep, &record);
-        st.records.insert(case.id, record);
-        // The table after every case, unless rewriting it has become dear (a sweep of many
-        // thousand cases): then at most a tenth of the time goes to it. The records are the
-        // truth either way, and the table is whole at the end.
-        if st.last_write.elapsed() >= st.write_cost * 10 {
-            let began = Instant::now();
-            let csv = results_csv(sweep, &st.records);
-            let path = dir.join(RESULTS_FILE);
-            if let Err(source) = write_atomically(&path, csv.as_bytes()) {
-                st.write_error
-                    .get_or_insert(SweepRunError::Write { path, source });
-            }
-            st.write_cost = began.elapsed();
-            st.last_write = Instant::now();
-        }
+        st.add(record);
+        st.rewrite_results_if_cheap(sweep, dir);
     };
-    batch::in_pool(opts.jobs, || todo.par_iter().for_each(work))?;
+    batch::in_pool(opts.jobs, || plan.todo.par_iter().for_each(work))?;
     progress.done();
-
     let st = state
         .into_inner()
         .unwrap_or_else(std::sync::PoisonError::into_inner);
-    if let Some(e) = st.write_error {
-        return Err(e);
+    match st.write_error {
+        Some(e) => Err(e),
+        None => Ok(st),
     }
-    // From the description as stored, as a merge reads it, so the two write the same bytes.
+}
+
+/// `cases/NNNNNN.json`, replaced atomically.
+fn write_record(dir: &Path, record: &CaseRecord) -> Result<(), SweepRunError> {
+    let path = record_path(dir, record.case.id);
+    serde_json::to_vec_pretty(record)
+        .map_err(std::io::Error::other)
+        .and_then(|bytes| write_atomically(&path, &bytes))
+        .map_err(|source| SweepRunError::Write { path, source })
+}
+
+/// The tables and the map, from the description as stored, as a merge reads it, so the two
+/// write the same bytes.
+fn write_final_outputs(
+    dir: &Path,
+    records: &BTreeMap<usize, CaseRecord>,
+    opts: &Options,
+) -> Result<(Vec<PathBuf>, Option<String>), SweepRunError> {
     let stored = read_manifest(dir)?.sweep;
-    let (files, map_note) = write_outputs(dir, &stored, &st.records, opts.font.as_deref())?;
+    write_outputs(dir, &stored, records, opts.font.as_deref())
+}
+
+/// The counts of the outcome (of the cases run now, and of every selected case recorded), the
+/// files written and the time it took.
+fn outcome(
+    selected: &[&Case],
+    plan: &Plan<'_>,
+    st: &State,
+    (files, map_note): (Vec<PathBuf>, Option<String>),
+    started: Instant,
+) -> SweepOutcome {
     let recorded = || selected.iter().filter_map(|c| st.records.get(&c.id));
     let count = |status| recorded().filter(|r| r.status == status).count();
     let first_error = recorded()
         .find(|r| r.status == CaseStatus::Error)
         .map(|r| (r.case.id, r.error.clone().unwrap_or_default()));
-    Ok(SweepOutcome {
+    SweepOutcome {
         recorded_failed: count(CaseStatus::Failed),
         recorded_errors: count(CaseStatus::Error),
         first_error,
         selected: selected.len(),
-        ran: todo.len(),
-        skipped,
-        left,
+        ran: plan.todo.len(),
+        skipped: plan.skipped,
+        left: plan.left,
         failed: st.failed,
         errors: st.errors,
         wall_s: started.elapsed().as_secs_f64(),
         files,
         map_note,
-    })
+    }
 }
 
 struct State {
@@ -273,6 +335,36 @@ struct State {
     /// When `results.csv` was last rewritten, and how long that took.
     last_write: Instant,
     write_cost: std::time::Duration,
+}
+
+impl State {
+    /// A case's record, counted by its status.
+    fn add(&mut self, record: CaseRecord) {
+        match record.status {
+            CaseStatus::Ok => {}
+            CaseStatus::Failed => self.failed += 1,
+            CaseStatus::Error => self.errors += 1,
+        }
+        self.records.insert(record.case.id, record);
+    }
+
+    /// The table after every case, unless rewriting it has become dear (a sweep of many
+    /// thousand cases): then at most a tenth of the time goes to it. The records are the
+    /// truth either way, and the table is whole at the end.
+    fn rewrite_results_if_cheap(&mut self, sweep: &Sweep, dir: &Path) {
+        if self.last_write.elapsed() < self.write_cost * 10 {
+            return;
+        }
+        let began = Instant::now();
+        let csv = results_csv(sweep, &self.records);
+        let path = dir.join(RESULTS_FILE);
+        if let Err(source) = write_atomically(&path, csv.as_bytes()) {
+            self.write_error
+                .get_or_insert(SweepRunError::Write { path, source });
+        }
+        self.write_cost = began.elapsed();
+        self.last_write = Instant::now();
+    }
 }
 
 /// Run one case into `dir/runs/NNNNNN` and make its record.

@@ -1,4 +1,5 @@
-use super::results::{Cell, crossing};
+use super::map::Cell;
+use super::results::crossing;
 use super::*;
 
 fn sweep(text: &str) -> Result<Sweep, SweepError> {
