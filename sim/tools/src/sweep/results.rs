@@ -2,7 +2,7 @@
 //! case), `summary.md` and `map.png`, and the grid view of the records the map and the summary
 //! share.
 
-use super::map::{self, Cell, Grid};
+use super::map::{self, Cell, Facet, Grid};
 use super::record::{CaseRecord, CaseStatus};
 use super::{Sweep, SweepRunError};
 use sim::metrics::FIGURES;
@@ -72,6 +72,24 @@ pub fn summary_markdown(
     map_file: Option<&str>,
 ) -> String {
     let mut s = String::new();
+    what_was_swept(&mut s, sweep);
+    monte_carlo_draws(&mut s, sweep);
+    case_counts(&mut s, records, case_count);
+    not_finished(&mut s, records, case_count);
+    if let Some(grid) = Grid::of(sweep, records) {
+        let mc = sweep.monte_carlo.is_some();
+        figure_legend(&mut s, &grid, map_file, mc);
+        for facet in &grid.facets {
+            figure_table(&mut s, &grid, facet, mc);
+            critical_boundary(&mut s, &grid, facet);
+        }
+    }
+    broken_cases(&mut s, records);
+    s
+}
+
+/// The title, the description, the base scenario, the overrides of every case and the axes.
+fn what_was_swept(s: &mut String, sweep: &Sweep) {
     let _ = writeln!(s, "# Sweep: {}\n", sweep.name);
     if let Some(d) = &sweep.description {
         let _ = writeln!(s, "{d}\n");
@@ -85,20 +103,29 @@ pub fn summary_markdown(
     for a in &sweep.axes {
         let _ = writeln!(s, "| `{}` | {} |", a.key, a.labels.join(", "));
     }
-    if let Some(m) = &sweep.monte_carlo {
+}
+
+/// The Monte-Carlo block, if there is one: the samples, the seed and each draw.
+fn monte_carlo_draws(s: &mut String, sweep: &Sweep) {
+    let Some(m) = &sweep.monte_carlo else {
+        return;
+    };
+    let _ = writeln!(
+        s,
+        "\nMonte-Carlo: {} samples per grid point, seed {}, the same draws at every point:",
+        m.samples, m.seed
+    );
+    for (k, d) in &m.vary {
         let _ = writeln!(
             s,
-            "\nMonte-Carlo: {} samples per grid point, seed {}, the same draws at every point:",
-            m.samples, m.seed
+            "- `{k}`: {}",
+            serde_json::to_string(d).unwrap_or_default()
         );
-        for (k, d) in &m.vary {
-            let _ = writeln!(
-                s,
-                "- `{k}`: {}",
-                serde_json::to_string(d).unwrap_or_default()
-            );
-        }
     }
+}
+
+/// How many cases finished, and how.
+fn case_counts(s: &mut String, records: &BTreeMap<usize, CaseRecord>, case_count: usize) {
     let count = |st: CaseStatus| records.values().filter(|r| r.status == st).count();
     let rolled = records
         .values()
@@ -113,105 +140,122 @@ pub fn summary_markdown(
         count(CaseStatus::Failed),
         count(CaseStatus::Error),
     );
-    if records.len() < case_count {
-        let missing: Vec<String> = (0..case_count)
-            .filter(|id| !records.contains_key(id))
-            .take(20)
-            .map(|id| id.to_string())
-            .collect();
+}
+
+/// The first 20 cases not finished yet, if any.
+fn not_finished(s: &mut String, records: &BTreeMap<usize, CaseRecord>, case_count: usize) {
+    if records.len() >= case_count {
+        return;
+    }
+    let missing: Vec<String> = (0..case_count)
+        .filter(|id| !records.contains_key(id))
+        .take(20)
+        .map(|id| id.to_string())
+        .collect();
+    let _ = writeln!(
+        s,
+        "Not finished (first {}): {}.\n",
+        missing.len(),
+        missing.join(", ")
+    );
+}
+
+/// The map's picture (where it was drawn) and what the tables' cells say.
+fn figure_legend(s: &mut String, grid: &Grid, map_file: Option<&str>, mc: bool) {
+    if let Some(f) = map_file {
         let _ = writeln!(
             s,
-            "Not finished (first {}): {}.\n",
-            missing.len(),
-            missing.join(", ")
+            "![{} over {} and {}]({f})\n",
+            grid.figure, grid.x_name, grid.y_name
         );
     }
-    if let Some(grid) = Grid::of(sweep, records) {
-        if let Some(f) = map_file {
-            let _ = writeln!(
-                s,
-                "![{} over {} and {}]({f})\n",
-                grid.figure, grid.x_name, grid.y_name
-            );
+    let _ = writeln!(
+        s,
+        "`{}` {}over `{}` (columns) and `{}` (rows). **R**: rolled over{}; \
+         `!`: diverged or could not run; `.`: not run yet.\n",
+        grid.figure,
+        if mc { "(mean over the samples) " } else { "" },
+        grid.x_name,
+        grid.y_name,
+        if mc { " (share of samples)" } else { "" },
+    );
+}
+
+/// One facet's table of the figure: x along the columns, y down the rows.
+fn figure_table(s: &mut String, grid: &Grid, facet: &Facet, mc: bool) {
+    if !facet.label.is_empty() {
+        let _ = writeln!(s, "### {}\n", facet.label);
+    }
+    let _ = write!(s, "| {} \\ {} |", grid.y_name, grid.x_name);
+    for x in &grid.x_labels {
+        let _ = write!(s, " {x} |");
+    }
+    let _ = write!(s, "\n|---|");
+    for _ in &grid.x_labels {
+        let _ = write!(s, "---:|");
+    }
+    let _ = writeln!(s);
+    for (iy, row) in facet.cells.iter().enumerate() {
+        let _ = write!(s, "| {} |", grid.y_labels[iy]);
+        for c in row {
+            let _ = write!(s, " {} |", cell_text(c, mc));
         }
-        let mc = sweep.monte_carlo.is_some();
+        let _ = writeln!(s);
+    }
+    let _ = writeln!(s);
+}
+
+/// One facet's critical x for each y: where the figure first falls to the critical value, and
+/// the first x that rolled over.
+fn critical_boundary(s: &mut String, grid: &Grid, facet: &Facet) {
+    let _ = writeln!(
+        s,
+        "Critical `{}` for each `{}`: where `{}` first falls to {} or below (linear \
+         between grid points), and the first `{}` that rolled over:\n",
+        grid.x_name, grid.y_name, grid.figure, grid.critical, grid.x_name
+    );
+    for (iy, row) in facet.cells.iter().enumerate() {
+        let crossing = crossing(&grid.xs, row, grid.critical)
+            .map_or_else(|| "not reached".to_owned(), |x| format!("{x:.3}"));
+        let first_roll = row
+            .iter()
+            .position(|c| c.rolled > 0)
+            .map_or_else(|| "none".to_owned(), |i| grid.x_labels[i].clone());
         let _ = writeln!(
             s,
-            "`{}` {}over `{}` (columns) and `{}` (rows). **R**: rolled over{}; \
-             `!`: diverged or could not run; `.`: not run yet.\n",
-            grid.figure,
-            if mc { "(mean over the samples) " } else { "" },
-            grid.x_name,
-            grid.y_name,
-            if mc { " (share of samples)" } else { "" },
+            "- {} = {}: {crossing}; first rollover at {first_roll}",
+            grid.y_name, grid.y_labels[iy]
         );
-        for facet in &grid.facets {
-            if !facet.label.is_empty() {
-                let _ = writeln!(s, "### {}\n", facet.label);
-            }
-            let _ = write!(s, "| {} \\ {} |", grid.y_name, grid.x_name);
-            for x in &grid.x_labels {
-                let _ = write!(s, " {x} |");
-            }
-            let _ = write!(s, "\n|---|");
-            for _ in &grid.x_labels {
-                let _ = write!(s, "---:|");
-            }
-            let _ = writeln!(s);
-            for (iy, row) in facet.cells.iter().enumerate() {
-                let _ = write!(s, "| {} |", grid.y_labels[iy]);
-                for c in row {
-                    let _ = write!(s, " {} |", cell_text(c, mc));
-                }
-                let _ = writeln!(s);
-            }
-            let _ = writeln!(s);
-            let _ = writeln!(
-                s,
-                "Critical `{}` for each `{}`: where `{}` first falls to {} or below (linear \
-                 between grid points), and the first `{}` that rolled over:\n",
-                grid.x_name, grid.y_name, grid.figure, grid.critical, grid.x_name
-            );
-            for (iy, row) in facet.cells.iter().enumerate() {
-                let crossing = crossing(&grid.xs, row, grid.critical)
-                    .map_or_else(|| "not reached".to_owned(), |x| format!("{x:.3}"));
-                let first_roll = row
-                    .iter()
-                    .position(|c| c.rolled > 0)
-                    .map_or_else(|| "none".to_owned(), |i| grid.x_labels[i].clone());
-                let _ = writeln!(
-                    s,
-                    "- {} = {}: {crossing}; first rollover at {first_roll}",
-                    grid.y_name, grid.y_labels[iy]
-                );
-            }
-            let _ = writeln!(s);
-        }
     }
+    let _ = writeln!(s);
+}
+
+/// The cases that diverged or could not run, each with its parameters and why.
+fn broken_cases(s: &mut String, records: &BTreeMap<usize, CaseRecord>) {
     let broken: Vec<&CaseRecord> = records
         .values()
         .filter(|r| r.status != CaseStatus::Ok)
         .collect();
-    if !broken.is_empty() {
-        let _ = writeln!(s, "## Cases that did not run to the end\n");
-        for r in broken {
-            let params: Vec<String> = r
-                .case
-                .params
-                .iter()
-                .map(|(k, v)| format!("{k}={v}"))
-                .collect();
-            let _ = writeln!(
-                s,
-                "- case {} ({}): {}: {}",
-                r.case.id,
-                params.join(", "),
-                r.status.as_str(),
-                r.error.as_deref().unwrap_or("").replace('\n', "; ")
-            );
-        }
+    if broken.is_empty() {
+        return;
     }
-    s
+    let _ = writeln!(s, "## Cases that did not run to the end\n");
+    for r in broken {
+        let params: Vec<String> = r
+            .case
+            .params
+            .iter()
+            .map(|(k, v)| format!("{k}={v}"))
+            .collect();
+        let _ = writeln!(
+            s,
+            "- case {} ({}): {}: {}",
+            r.case.id,
+            params.join(", "),
+            r.status.as_str(),
+            r.error.as_deref().unwrap_or("").replace('\n', "; ")
+        );
+    }
 }
 
 fn cell_text(c: &Cell, mc: bool) -> String {

@@ -20,6 +20,6 @@ mod scale;
 #[cfg(test)]
 pub(crate) use contour::contour;
 pub(crate) use draw::draw;
-pub(crate) use grid::{Cell, Grid};
+pub(crate) use grid::{Cell, Facet, Grid};
 use outcome::Outcome;
 use scale::Scale;
