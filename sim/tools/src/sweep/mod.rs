@@ -33,18 +33,19 @@ mod results;
 mod runner;
 mod spec;
 mod store;
+mod table;
 
 pub use merge::{MergeOutcome, merge};
 pub use progress::{Progress, describe};
 pub use record::{CaseRecord, CaseStatus};
-pub use results::{
-    MAP_FILE, RESULTS_FILE, SUMMARY_FILE, results_csv, summary_markdown, write_outputs,
-};
+pub use results::{MAP_FILE, SUMMARY_FILE, summary_markdown, write_outputs};
 pub use runner::{Options, Shard, SweepOutcome, run};
 pub use spec::{Axis, Case, Distribution, MapSpec, MonteCarlo, Sweep, SweepError, sample_seed_of};
 pub use store::{
-    CASES_DIR, MANIFEST_FILE, Manifest, fingerprint, read_manifest, read_records, record_path,
+    CASES_DIR, MANIFEST_FILE, Manifest, fingerprint, read_manifest, read_manifest_if_present,
+    read_records, record_path,
 };
+pub use table::{RESULTS_FILE, ResultsRow, ResultsTable, results_csv};
 
 use std::path::PathBuf;
 

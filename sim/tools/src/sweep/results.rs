@@ -1,67 +1,19 @@
-//! The sweep's result files, made from the case records alone: `results.csv` (one row per
-//! case), `summary.md` and `map.png`, and the grid view of the records the map and the summary
-//! share.
+//! The sweep's result files, made from the case records alone: `results.csv` (its format in
+//! [`super::table`]), `summary.md` and `map.png`.
 
 use super::map::{self, Cell, Facet, Grid};
 use super::record::{CaseRecord, CaseStatus};
+use super::table::{RESULTS_FILE, results_csv};
 use super::{Sweep, SweepRunError};
-use sim::metrics::FIGURES;
 use sim::record::write_atomically;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-/// One row per finished case.
-pub const RESULTS_FILE: &str = "results.csv";
 /// The markdown summary.
 pub const SUMMARY_FILE: &str = "summary.md";
 /// The heat map.
 pub const MAP_FILE: &str = "map.png";
-
-/// `results.csv`: `case`, the Monte-Carlo sample and its seed (if any), one column per axis and
-/// drawn parameter, `status`, `rollover`, every summary figure, `result_hash`, `error`. Rows in
-/// case order; numbers printed shortest-exact, so the file is the same wherever it is written.
-pub fn results_csv(sweep: &Sweep, records: &BTreeMap<usize, CaseRecord>) -> String {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    let mc = sweep.monte_carlo.is_some();
-    let mut header: Vec<String> = vec!["case".into()];
-    if mc {
-        header.extend(["sample".into(), "sample_seed".into()]);
-    }
-    header.extend(sweep.axes.iter().map(|a| a.name.clone()));
-    if let Some(m) = &sweep.monte_carlo {
-        header.extend(m.vary.keys().cloned());
-    }
-    header.extend(["status".into(), "rollover".into()]);
-    header.extend(FIGURES.iter().map(|f| (*f).to_owned()));
-    header.extend(["result_hash".into(), "error".into()]);
-    // Writing into a Vec cannot fail.
-    let _ = w.write_record(&header);
-    for r in records.values() {
-        let mut row: Vec<String> = vec![r.case.id.to_string()];
-        if mc {
-            row.push(r.case.sample.map(|s| s.to_string()).unwrap_or_default());
-            row.push(
-                r.case
-                    .sample_seed
-                    .map(|s| s.to_string())
-                    .unwrap_or_default(),
-            );
-        }
-        row.extend(r.case.params.iter().map(|(_, v)| v.clone()));
-        row.push(r.status.as_str().into());
-        row.push(r.rollover.map(|b| b.to_string()).unwrap_or_default());
-        row.extend(
-            FIGURES
-                .iter()
-                .map(|f| r.figure(f).map(|v| v.to_string()).unwrap_or_default()),
-        );
-        row.push(r.result_hash.clone().unwrap_or_default());
-        row.push(r.error.clone().unwrap_or_default());
-        let _ = w.write_record(&row);
-    }
-    String::from_utf8(w.into_inner().unwrap_or_default()).unwrap_or_default()
-}
 
 /// `summary.md`: what was swept, how many cases finished, the figure over the map's axes per
 /// facet with rollovers marked, the critical boundary along x for each y, and the failures.

@@ -5,10 +5,11 @@
 
 use super::progress::{self, Progress};
 use super::record::{CaseRecord, CaseStatus};
-use super::results::{RESULTS_FILE, results_csv, write_outputs};
+use super::results::write_outputs;
 use super::store::{
     FORMAT, Manifest, fingerprint, lock_dir, prepare_dir, read_manifest, read_records, record_path,
 };
+use super::table::{RESULTS_FILE, results_csv};
 use super::{Case, Sweep, SweepRunError};
 use crate::batch;
 use rayon::prelude::*;

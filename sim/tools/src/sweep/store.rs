@@ -179,6 +179,12 @@ pub fn read_manifest(dir: &Path) -> Result<Manifest, SweepRunError> {
         path: path.clone(),
         message: format!("cannot read the sweep's description: {e}"),
     })?;
+    if text.trim().is_empty() {
+        return Err(SweepRunError::Read {
+            path,
+            message: "the file is empty: no sweep's description".into(),
+        });
+    }
     let m: Manifest = serde_json::from_str(&text).map_err(|e| SweepRunError::Read {
         path: path.clone(),
         message: format!("not a sweep description: {e}"),
@@ -194,6 +200,15 @@ pub fn read_manifest(dir: &Path) -> Result<Manifest, SweepRunError> {
         a.numbers = spec::numbers_of(&a.values);
     }
     Ok(m)
+}
+
+/// The manifest of an output folder, `None` where the folder has no `sweep.json` (a results
+/// table copied on its own).
+pub fn read_manifest_if_present(dir: &Path) -> Result<Option<Manifest>, SweepRunError> {
+    match std::fs::metadata(dir.join(MANIFEST_FILE)) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
+        _ => read_manifest(dir).map(Some),
+    }
 }
 
 /// The case records of an output folder that belong to the sweep `fingerprint`. A record that
