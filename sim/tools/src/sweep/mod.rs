@@ -79,7 +79,7 @@ pub enum SweepRunError {
         #[source]
         source: std::io::Error,
     },
-    #[error("--shard {0}: expected K/N with 1 <= K <= N")]
+    #[error("--shard `{0}`: expected K/N with 1 <= K <= N")]
     Shard(String),
     #[error("--case {id}: the sweep has {count} cases (0 to {})", count.saturating_sub(1))]
     NoSuchCase { id: usize, count: usize },
