@@ -611,44 +611,13 @@ fn file_graph(files: &[SourceFile]) -> Graph {
     graph
 }
 
-/// Pairs of files that still use each other, each while it is being taken apart. An entry
-/// leaves out both files' edges to each other; one whose files no longer use each other fails
-/// the test, so it is deleted as soon as the circle is gone.
-const CIRCLES_BEING_REMOVED: [(&str, &str); 1] = [
-    // The sweep's results table builds the stability map's grid in results.rs and draws it
-    // through map.rs, which takes the grid's types back from results.rs.
-    (
-        "sim/tools/src/sweep/map.rs",
-        "sim/tools/src/sweep/results.rs",
-    ),
-];
-
 #[test]
 fn no_crate_has_a_circle_between_its_files() {
-    let mut allowed_seen = BTreeSet::new();
     for root in CRATE_ROOTS {
-        let mut graph = file_graph(&crate_files(root));
-        for (a, b) in CIRCLES_BEING_REMOVED {
-            let uses =
-                |from: &str, to: &str, g: &Graph| g.get(from).is_some_and(|e| e.contains(to));
-            if uses(a, b, &graph) && uses(b, a, &graph) {
-                allowed_seen.insert((a, b));
-            }
-            for (from, to) in [(a, b), (b, a)] {
-                if let Some(edges) = graph.get_mut(from) {
-                    edges.remove(to);
-                }
-            }
-        }
+        let graph = file_graph(&crate_files(root));
         if let Some(circle) = find_circle(&graph) {
             panic!("{root}: the files {} use each other", circle.join(" -> "));
         }
-    }
-    for (a, b) in CIRCLES_BEING_REMOVED {
-        assert!(
-            allowed_seen.contains(&(a, b)),
-            "{a} and {b} no longer use each other: delete their entry in CIRCLES_BEING_REMOVED"
-        );
     }
 }
 
