@@ -125,6 +125,28 @@ impl Default for Last {
     }
 }
 
+/// What turn anticipation found at this tick.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Turn {
+    /// The path curvature extrapolated over the horizon, 1/m.
+    curvature_pred: f64,
+    /// +1 when the uphill side is the left, -1 when it is the right.
+    toward_uphill: f64,
+    /// The lateral acceleration toward the downhill side the turn will bring, m/s².
+    lateral_m_s2: f64,
+    /// The anticipation's offset, m.
+    offset_m: f64,
+}
+
+/// A rate `(now − previous) / dt` through a first-order filter of time constant `tf_s`; the
+/// rate unchanged on the first tick or without time.
+fn filtered_rate(previous: Option<f64>, now: f64, rate: f64, tf_s: f64, dt: f64) -> f64 {
+    match previous {
+        Some(p) if dt > 0.0 => rate + dt / (tf_s + dt) * ((now - p) / dt - rate),
+        _ => rate,
+    }
+}
+
 /// The anti-rollover structure with its law.
 #[derive(Debug, Clone)]
 pub struct AntiRolloverController {
@@ -283,6 +305,120 @@ impl AntiRolloverController {
         let limit = (a_cap.max(0.0) / curvature_pred.abs()).sqrt();
         Some(limit.max(c.min_speed_m_s))
     }
+
+    /// Levelling, per frame: each frame's downhill lean against gravity integrated toward the
+    /// target lean, within the room that keeps `levelling.reserve_m` of every stroke.
+    fn level_frames(&mut self, obs: &Observation, neutral: &[f64; NUM_CYLINDERS], dt: f64) {
+        let lev = self.config.levelling;
+        let frames = [obs.rear, obs.front];
+        for (k, &g) in GROUPS.iter().enumerate() {
+            let (lo, hi) = Self::room_m(obs, neutral, g, lev.reserve_m);
+            let lean = frames[k].downhill_lean_rad(obs.uphill_side) + obs.slope_rad;
+            let rate = lev.gain_per_s * (lean - lev.target_lean_deg.to_radians());
+            let now = self.state.levelling_m[k];
+            let next = now + rate * dt;
+            let grows = (next - now).signum();
+            let next = if Self::may_move(obs, neutral, g, grows, lev.reserve_m) {
+                next
+            } else {
+                now
+            };
+            self.state.levelling_m[k] = if lev.enabled { next.clamp(lo, hi) } else { 0.0 };
+        }
+    }
+
+    /// Turn anticipation: the lateral acceleration toward the downhill side the turn will
+    /// bring, from the speed and the curvature extrapolated by its filtered rate.
+    fn anticipate_turn(&mut self, obs: &Observation, dt: f64) -> Turn {
+        let kappa = obs.turn_curvature_1_m;
+        self.state.curvature_rate = filtered_rate(
+            self.state.previous_curvature,
+            kappa,
+            self.state.curvature_rate,
+            self.config.anticipation.rate_filter_s,
+            dt,
+        );
+        self.state.previous_curvature = Some(kappa);
+        let toward_uphill = obs.uphill_side.sign();
+        let curvature_pred = kappa + self.config.anticipation.horizon_s * self.state.curvature_rate;
+        let v = obs.speed_m_s.max(0.0);
+        let lateral_m_s2 = v * v * curvature_pred * toward_uphill;
+        Turn {
+            curvature_pred,
+            toward_uphill,
+            lateral_m_s2,
+            offset_m: self.config.anticipation.gain_m_per_g * lateral_m_s2 / GRAVITY_M_S2,
+        }
+    }
+
+    /// The weakest edges: the law's rate for the error `e` integrated into the stability
+    /// offset, released toward zero while both edges keep the target, and kept within the room
+    /// the other parts (`others`, per group) leave in every pair (its anti-windup).
+    fn hold_weakest_edges(
+        &mut self,
+        obs: &Observation,
+        neutral: &[f64; NUM_CYLINDERS],
+        e: f64,
+        others: [f64; 2],
+        dt: f64,
+    ) {
+        self.state.error_rate = filtered_rate(
+            self.state.previous_error,
+            e,
+            self.state.error_rate,
+            self.config.rate_filter_s,
+            dt,
+        );
+        self.state.previous_error = Some(e);
+        let rate = self.law_rate_m_s(e, self.state.error_rate, dt);
+        let mut stability = self.state.stability_m + rate * dt;
+        if e == 0.0 && self.config.release_s > 0.0 {
+            stability -= stability * (dt / (self.config.release_s + dt));
+        }
+        let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+        for (g, other) in GROUPS.iter().zip(others) {
+            let room = Self::room_m(obs, neutral, *g, 0.0);
+            lo = lo.max(room.0 - other);
+            hi = hi.min(room.1 - other);
+        }
+        if lo <= hi {
+            stability = stability.clamp(lo, hi);
+        }
+        self.state.stability_m = stability;
+    }
+
+    /// Each group's offset, the other parts' and the stability offset summed, within the
+    /// stroke; held where a cylinder it moves (a bogie following its front leg) is at its end.
+    fn offsets_within_strokes(
+        &mut self,
+        obs: &Observation,
+        neutral: &[f64; NUM_CYLINDERS],
+        others: [f64; 2],
+    ) -> [f64; 2] {
+        let mut offsets = [0.0; 2];
+        for (k, &g) in GROUPS.iter().enumerate() {
+            let room = Self::room_m(obs, neutral, g, 0.0);
+            let wanted = (others[k] + self.state.stability_m).clamp(room.0, room.1);
+            let now = self.state.offsets_m[k];
+            let grows = (wanted - now).signum();
+            offsets[k] = if Self::may_move(obs, neutral, g, grows, STROKE_END_M) {
+                wanted
+            } else {
+                now
+            };
+        }
+        self.state.offsets_m = offsets;
+        offsets
+    }
+
+    /// Speed limiting: the speed at which the anticipated turn leaves the outer edge its least
+    /// angle, slewed as it rises again.
+    fn limit_speed(&mut self, obs: &Observation, turn: &Turn, dt: f64) -> Option<f64> {
+        let wanted = self.speed_limit_m_s(obs, turn.curvature_pred, turn.toward_uphill);
+        let limit = self.slewed_limit(wanted, obs.speed_m_s, dt);
+        self.state.speed_limit_m_s = limit;
+        limit
+    }
 }
 
 impl Controller for AntiRolloverController {
@@ -304,87 +440,11 @@ impl Controller for AntiRolloverController {
             // Nothing sensible to act on: hold rather than poison the state.
             return cmd;
         }
-        // Error rate and curvature rate, filtered.
-        let filtered = |prev: Option<f64>, now: f64, rate: f64, tf: f64| match prev {
-            Some(p) if dt > 0.0 => rate + dt / (tf + dt) * ((now - p) / dt - rate),
-            _ => rate,
-        };
-        self.state.error_rate = filtered(
-            self.state.previous_error,
-            e,
-            self.state.error_rate,
-            self.config.rate_filter_s,
-        );
-        self.state.previous_error = Some(e);
-        let kappa = obs.turn_curvature_1_m;
-        self.state.curvature_rate = filtered(
-            self.state.previous_curvature,
-            kappa,
-            self.state.curvature_rate,
-            self.config.anticipation.rate_filter_s,
-        );
-        self.state.previous_curvature = Some(kappa);
-
-        // Levelling, per frame.
-        let lev = self.config.levelling;
-        let frames = [obs.rear, obs.front];
-        for (k, &g) in GROUPS.iter().enumerate() {
-            let (lo, hi) = Self::room_m(obs, &neutral, g, lev.reserve_m);
-            let lean = frames[k].downhill_lean_rad(obs.uphill_side) + obs.slope_rad;
-            let rate = lev.gain_per_s * (lean - lev.target_lean_deg.to_radians());
-            let now = self.state.levelling_m[k];
-            let next = now + rate * dt;
-            let grows = (next - now).signum();
-            let next = if Self::may_move(obs, &neutral, g, grows, lev.reserve_m) {
-                next
-            } else {
-                now
-            };
-            self.state.levelling_m[k] = if lev.enabled { next.clamp(lo, hi) } else { 0.0 };
-        }
-
-        // Stability: the law's rate, integrated; released toward zero while both edges keep
-        // the target.
-        let rate = self.law_rate_m_s(e, self.state.error_rate, dt);
-        let mut stability = self.state.stability_m + rate * dt;
-        if e == 0.0 && self.config.release_s > 0.0 {
-            stability -= stability * (dt / (self.config.release_s + dt));
-        }
-
-        // Anticipation: the lateral acceleration toward the downhill side the turn will bring.
-        let toward_uphill = obs.uphill_side.sign();
-        let kappa_pred = kappa + self.config.anticipation.horizon_s * self.state.curvature_rate;
-        let v = obs.speed_m_s.max(0.0);
-        let lateral = v * v * kappa_pred * toward_uphill;
-        let anticipation = self.config.anticipation.gain_m_per_g * lateral / GRAVITY_M_S2;
-
-        // The stability offset kept within the room the other parts leave in every pair (its
-        // anti-windup), then the sum within the stroke.
-        let others = self.state.levelling_m.map(|l| l + anticipation);
-        let rooms = GROUPS.map(|g| Self::room_m(obs, &neutral, g, 0.0));
-        let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
-        for (room, other) in rooms.iter().zip(others) {
-            lo = lo.max(room.0 - other);
-            hi = hi.min(room.1 - other);
-        }
-        if lo <= hi {
-            stability = stability.clamp(lo, hi);
-        }
-        self.state.stability_m = stability;
-        let mut offsets = [0.0; 2];
-        for (k, &g) in GROUPS.iter().enumerate() {
-            let wanted = (others[k] + stability).clamp(rooms[k].0, rooms[k].1);
-            let now = self.state.offsets_m[k];
-            // Hold where a cylinder it moves (a bogie following its front leg) is at its end.
-            let grows = (wanted - now).signum();
-            offsets[k] = if Self::may_move(obs, &neutral, g, grows, STROKE_END_M) {
-                wanted
-            } else {
-                now
-            };
-        }
-        self.state.offsets_m = offsets;
-
+        self.level_frames(obs, &neutral, dt);
+        let turn = self.anticipate_turn(obs, dt);
+        let others = self.state.levelling_m.map(|l| l + turn.offset_m);
+        self.hold_weakest_edges(obs, &neutral, e, others, dt);
+        let offsets = self.offsets_within_strokes(obs, &neutral, others);
         for (k, &g) in GROUPS.iter().enumerate() {
             for (side, sign) in [(obs.downhill_side(), 1.0), (obs.uphill_side, -1.0)] {
                 let id = CylinderId::new(g, side);
@@ -392,9 +452,7 @@ impl Controller for AntiRolloverController {
                 cmd.set(id, CylinderCommand::Length { target_m });
             }
         }
-        let wanted = self.speed_limit_m_s(obs, kappa_pred, toward_uphill);
-        cmd.speed_limit_m_s = self.slewed_limit(wanted, obs.speed_m_s, dt);
-        self.state.speed_limit_m_s = cmd.speed_limit_m_s;
+        cmd.speed_limit_m_s = self.limit_speed(obs, &turn, dt);
         self.last = Last {
             gamma_deg: [obs.edge_gamma_downhill_rad, obs.edge_gamma_uphill_rad]
                 .map(f64::to_degrees),
@@ -402,8 +460,8 @@ impl Controller for AntiRolloverController {
             error_rate: self.state.error_rate,
             levelling_m: self.state.levelling_m,
             stability_m: self.state.stability_m,
-            anticipation_m: anticipation,
-            lateral_m_s2: lateral,
+            anticipation_m: turn.offset_m,
+            lateral_m_s2: turn.lateral_m_s2,
             speed_limit_m_s: cmd.speed_limit_m_s.unwrap_or(f64::NAN),
         };
         cmd
