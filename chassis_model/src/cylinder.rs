@@ -5,6 +5,7 @@
 //! triangle whose side BC is the cylinder length. The angle at A follows from the law of cosines
 //! (eq. 7), and a change of that angle is exactly a change of the leg's swing angle (eq. 9).
 
+use crate::check::Checks;
 use crate::description::Hydraulics;
 use nalgebra::Vector2;
 
@@ -116,14 +117,14 @@ impl SwingMechanism {
         (a.min(b), a.max(b))
     }
 
-    /// What keeps this mechanism from working over its whole swing range, if anything: the
-    /// triangle must not fold flat (the inverse of eq. 7 would be ambiguous) and the cylinder
-    /// must lengthen monotonically as the leg swings down.
-    pub fn problems(&self, min_included_angle_rad: f64) -> Vec<String> {
-        let mut out = Vec::new();
+    /// What keeps this mechanism from working over its whole swing range, as a problem at
+    /// `key`: the triangle must not fold flat (the inverse of eq. 7 would be ambiguous) and the
+    /// cylinder must lengthen monotonically as the leg swings down. The first place it fails is
+    /// named; past it the mechanism means nothing.
+    pub fn check(&self, c: &mut Checks, key: &str, min_included_angle_rad: f64) {
         if self.base_distance() < 1e-6 || self.rod_end_distance() < 1e-6 {
-            out.push("cylinder base or rod end lies on the hinge axis".to_string());
-            return out;
+            c.fail(key, "cylinder base or rod end lies on the hinge axis");
+            return;
         }
         let n = 64;
         let first = self.signed_included_angle(self.swing_min_rad);
@@ -135,24 +136,29 @@ impl SwingMechanism {
                 || a.abs() > std::f64::consts::PI - min_included_angle_rad
                 || a.signum() != first.signum();
             if folded {
-                out.push(format!(
-                    "the mounting triangle folds flat at swing {:.1}° (angle at the hinge {:.1}°): \
-                     the cylinder cannot drive the leg over its whole range",
-                    swing.to_degrees(),
-                    a.abs().to_degrees()
-                ));
-                return out;
+                c.fail(
+                    key,
+                    format!(
+                        "the mounting triangle folds flat at swing {:.1}° (angle at the hinge \
+                         {:.1}°): the cylinder cannot drive the leg over its whole range",
+                        swing.to_degrees(),
+                        a.abs().to_degrees()
+                    ),
+                );
+                return;
             }
             if self.length_rate(swing) <= 0.0 {
-                out.push(format!(
-                    "the cylinder shortens as the leg swings down at {:.1}°: extension must raise \
-                     the frame (increase the swing angle) over the whole range",
-                    swing.to_degrees()
-                ));
-                return out;
+                c.fail(
+                    key,
+                    format!(
+                        "the cylinder shortens as the leg swings down at {:.1}°: extension must \
+                         raise the frame (increase the swing angle) over the whole range",
+                        swing.to_degrees()
+                    ),
+                );
+                return;
             }
         }
-        out
     }
 }
 
@@ -229,7 +235,9 @@ mod tests {
     #[test]
     fn length_and_its_inverse_agree_over_the_stroke() {
         for m in [rear_like(), front_like()] {
-            assert!(m.problems(5f64.to_radians()).is_empty());
+            let mut c = Checks::new();
+            m.check(&mut c, "rear_leg.cylinder", 5f64.to_radians());
+            assert!(c.is_empty(), "{:?}", c.problems());
             let (lo, hi) = m.stroke_limits();
             for k in 0..=100 {
                 let l = lo + (hi - lo) * k as f64 / 100.0;
@@ -293,6 +301,9 @@ mod tests {
             dead_volume_l: 0.02,
             damping_n_s_m: 2.0e4,
             hinge_armature_kg_m2: 0.0,
+            valve_time_constant_s: Hydraulics::DEFAULT_VALVE_TIME_CONSTANT_S,
+            servo_gain_per_s: Hydraulics::DEFAULT_SERVO_GAIN_PER_S,
+            end_band_m: Hydraulics::DEFAULT_END_BAND_M,
         });
         assert!((r.piston_area_m2 - 5.0265e-3).abs() < 1e-7);
         assert!((r.annulus_area_m2 - 2.6507e-3).abs() < 1e-7);

@@ -195,6 +195,38 @@ pub struct Hydraulics {
     /// Rotational inertia added about every leg hinge, kg·m² (an armature: the reflected
     /// inertia of the drive).
     pub hinge_armature_kg_m2: f64,
+    /// First-order lag of each cylinder's proportional valve, s (0: none). Left out, 0.030.
+    #[serde(default = "Hydraulics::default_valve_time_constant_s")]
+    pub valve_time_constant_s: f64,
+    /// Proportional gain of each cylinder's length servo, 1/s (rod speed per metre of length
+    /// error). Left out, 5.0.
+    #[serde(default = "Hydraulics::default_servo_gain_per_s")]
+    pub servo_gain_per_s: f64,
+    /// Width of the cushion at each stroke end, m: the speed toward an end tapers to zero over
+    /// it. Left out, 0.005.
+    #[serde(default = "Hydraulics::default_end_band_m")]
+    pub end_band_m: f64,
+}
+
+impl Hydraulics {
+    /// The valve lag of a description that leaves it out, s: the shipped chassis' value.
+    pub const DEFAULT_VALVE_TIME_CONSTANT_S: f64 = 0.030;
+    /// The servo gain of a description that leaves it out, 1/s: the shipped chassis' value.
+    pub const DEFAULT_SERVO_GAIN_PER_S: f64 = 5.0;
+    /// The cushion band of a description that leaves it out, m: the shipped chassis' value.
+    pub const DEFAULT_END_BAND_M: f64 = 0.005;
+
+    fn default_valve_time_constant_s() -> f64 {
+        Self::DEFAULT_VALVE_TIME_CONSTANT_S
+    }
+
+    fn default_servo_gain_per_s() -> f64 {
+        Self::DEFAULT_SERVO_GAIN_PER_S
+    }
+
+    fn default_end_band_m() -> f64 {
+        Self::DEFAULT_END_BAND_M
+    }
 }
 
 /// The hydrostatic wheel drive: one pump feeding the six wheel motors in parallel.

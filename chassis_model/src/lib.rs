@@ -16,6 +16,7 @@
 //! assert!(least.index > 0.0, "standing on level ground is stable");
 //! ```
 
+pub mod check;
 pub mod cylinder;
 pub mod description;
 pub mod error;
@@ -30,6 +31,7 @@ pub mod steering;
 /// Standard gravity, m/s², the value every analysis and run of the chassis uses.
 pub const GRAVITY_M_S2: f64 = 9.81;
 
+pub use check::Checks;
 pub use cylinder::{CylinderRatings, SwingMechanism};
 pub use description::ChassisDescription;
 pub use error::{ChassisError, Problem};

@@ -7,6 +7,7 @@ use crate::boundary::{Command, LegKind, Observation};
 use crate::error::{ControllerError, Problem};
 use crate::fuzzy::Fis;
 use crate::signal::RegulatedSignal;
+use chassis_model::Checks;
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
@@ -37,10 +38,10 @@ fn one() -> f64 {
     1.0
 }
 
-/// Where a rule-base output goes.
+/// Where a rule-base output goes: the cylinders or the speed limit (the output's `drive` key).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
-pub enum Drive {
+pub enum FuzzyOutputTarget {
     /// A differential rate `gain_m_s * output` on `groups` (positive raises the downhill side).
     #[default]
     Cylinders,
@@ -55,7 +56,7 @@ pub enum Drive {
 pub struct FuzzyOutput {
     pub output: String,
     #[serde(default)]
-    pub drive: Drive,
+    pub drive: FuzzyOutputTarget,
     /// For `drive = "cylinders"`; the rear and front legs when left out.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub groups: Option<Vec<LegKind>>,
@@ -109,7 +110,7 @@ impl Default for FuzzyConfig {
             ],
             outputs: vec![FuzzyOutput {
                 output: "u".to_string(),
-                drive: Drive::Cylinders,
+                drive: FuzzyOutputTarget::Cylinders,
                 groups: None,
                 gain_m_s: 0.1 / 3.0,
             }],
@@ -122,98 +123,103 @@ impl Default for FuzzyConfig {
 impl FuzzyConfig {
     /// The checks that need no rule base; keys are prefixed with `prefix`.
     pub(crate) fn problems(&self, prefix: &str) -> Vec<Problem> {
-        let mut out = Vec::new();
-        let mut bad = |key: String, message: String| out.push(Problem { key, message });
+        let mut c = Checks::under(prefix);
         if self.rule_base.as_os_str().is_empty() {
-            bad(
-                format!("{prefix}.rule_base"),
-                "a rule-base file is required".into(),
-            );
+            c.fail("rule_base", "a rule-base file is required");
         }
         if !self.target.is_finite() {
-            bad(
-                format!("{prefix}.target"),
-                format!("must be finite, got {}", self.target),
-            );
+            c.fail("target", format!("must be finite, got {}", self.target));
         }
         if !(self.rate_filter_s.is_finite() && self.rate_filter_s >= 0.0) {
-            bad(
-                format!("{prefix}.rate_filter_s"),
+            c.fail(
+                "rate_filter_s",
                 format!("must be >= 0, got {}", self.rate_filter_s),
             );
         }
+        self.check_inputs(&mut c);
+        self.check_outputs(&mut c);
+        c.into_problems()
+    }
+
+    fn check_inputs(&self, c: &mut Checks) {
         if self.inputs.is_empty() {
-            bad(
-                format!("{prefix}.inputs"),
-                "at least one input is needed".into(),
-            );
+            c.fail("inputs", "at least one input is needed");
         }
         for (i, input) in self.inputs.iter().enumerate() {
             if !(input.scale.is_finite() && input.scale != 0.0) {
-                bad(
-                    format!("{prefix}.inputs[{i}].scale"),
+                c.fail(
+                    &format!("inputs[{i}].scale"),
                     format!("must be finite and non-zero, got {}", input.scale),
                 );
             }
         }
+    }
+
+    /// Each output's gain and target; every cylinder group driven once at most, and the speed
+    /// limit by one output at most.
+    fn check_outputs(&self, c: &mut Checks) {
         if self.outputs.is_empty() {
-            bad(
-                format!("{prefix}.outputs"),
-                "at least one output is needed".into(),
-            );
+            c.fail("outputs", "at least one output is needed");
         }
         let mut driven: Vec<LegKind> = Vec::new();
         let mut speed_outputs = 0;
         for (i, o) in self.outputs.iter().enumerate() {
-            let key = format!("{prefix}.outputs[{i}]");
+            let key = format!("outputs[{i}]");
             if !o.gain_m_s.is_finite() {
-                bad(
-                    format!("{key}.gain_m_s"),
+                c.fail(
+                    &format!("{key}.gain_m_s"),
                     format!("must be finite, got {}", o.gain_m_s),
                 );
             }
             match o.drive {
-                Drive::SpeedLimit => {
+                FuzzyOutputTarget::SpeedLimit => {
                     speed_outputs += 1;
                     if o.groups.is_some() {
-                        bad(
-                            format!("{key}.groups"),
-                            "a speed_limit output drives no cylinders".into(),
+                        c.fail(
+                            &format!("{key}.groups"),
+                            "a speed_limit output drives no cylinders",
                         );
                     }
                 }
-                Drive::Cylinders => {
-                    let groups = o.groups();
-                    if groups.is_empty() {
-                        bad(format!("{key}.groups"), "no cylinder group to drive".into());
-                    }
-                    for g in groups {
-                        if driven.contains(&g) {
-                            bad(
-                                format!("{key}.groups"),
-                                format!(
-                                    "the {g:?} cylinders are already driven by another output or listed twice"
-                                ),
-                            );
-                        }
-                        if g == LegKind::Bogie && self.level_bogies {
-                            bad(
-                                format!("{key}.groups"),
-                                "the bogie cylinders are levelled (level_bogies = true): drive them or level them, not both".into(),
-                            );
-                        }
-                        driven.push(g);
-                    }
+                FuzzyOutputTarget::Cylinders => {
+                    self.check_groups(c, &format!("{key}.groups"), &o.groups(), &mut driven);
                 }
             }
         }
         if speed_outputs > 1 {
-            bad(
-                format!("{prefix}.outputs"),
-                "more than one output drives the speed limit".into(),
-            );
+            c.fail("outputs", "more than one output drives the speed limit");
         }
-        out
+    }
+
+    /// One output's cylinder groups at `key`, none already in `driven` (which they join).
+    fn check_groups(
+        &self,
+        c: &mut Checks,
+        key: &str,
+        groups: &[LegKind],
+        driven: &mut Vec<LegKind>,
+    ) {
+        if groups.is_empty() {
+            c.fail(key, "no cylinder group to drive");
+        }
+        for &g in groups {
+            if driven.contains(&g) {
+                c.fail(
+                    key,
+                    format!(
+                        "the {g:?} cylinders are already driven by another output or listed twice"
+                    ),
+                );
+            }
+            if g == LegKind::Bogie && self.level_bogies {
+                c.fail(
+                    key,
+                    "the bogie cylinders are levelled (level_bogies = true): drive them or level \
+                     them, not both",
+                );
+            }
+            driven.push(g);
+        }
     }
 }
 
@@ -299,8 +305,10 @@ impl FuzzyController {
         for (o, &m) in self.config.outputs.iter().zip(&self.output_index) {
             let value = o.gain_m_s * outputs[m];
             match o.drive {
-                Drive::Cylinders => cmd.set_differential_rate(&o.groups(), obs.uphill_side, value),
-                Drive::SpeedLimit => {
+                FuzzyOutputTarget::Cylinders => {
+                    cmd.set_differential_rate(&o.groups(), obs.uphill_side, value)
+                }
+                FuzzyOutputTarget::SpeedLimit => {
                     cmd.speed_limit_m_s = (value < 0.0).then(|| (obs.speed_m_s + value).max(0.0));
                 }
             }
@@ -310,17 +318,17 @@ impl FuzzyController {
 }
 
 fn match_to_rule_base(config: &FuzzyConfig, fis: &Fis) -> Result<Vec<usize>, ControllerError> {
-    let mut problems = Vec::new();
+    let mut c = Checks::under("controller");
     if config.inputs.len() != fis.inputs().len() {
-        problems.push(Problem {
-            key: "controller.inputs".into(),
-            message: format!(
+        c.fail(
+            "inputs",
+            format!(
                 "{} inputs configured, but the rule base `{}` has {}",
                 config.inputs.len(),
                 fis.name(),
                 fis.inputs().len()
             ),
-        });
+        );
     }
     let mut index = Vec::new();
     for (i, o) in config.outputs.iter().enumerate() {
@@ -328,23 +336,21 @@ fn match_to_rule_base(config: &FuzzyConfig, fis: &Fis) -> Result<Vec<usize>, Con
             Some(m) => index.push(m),
             None => {
                 let names: Vec<&str> = fis.outputs().iter().map(|v| v.name.as_str()).collect();
-                problems.push(Problem {
-                    key: format!("controller.outputs[{i}].output"),
-                    message: format!(
+                c.fail(
+                    &format!("outputs[{i}].output"),
+                    format!(
                         "the rule base `{}` has no output `{}` (it has {})",
                         fis.name(),
                         o.output,
                         names.join(", ")
                     ),
-                });
+                );
             }
         }
     }
-    if problems.is_empty() {
-        Ok(index)
-    } else {
-        Err(ControllerError::Invalid(problems))
-    }
+    c.into_result()
+        .map(|()| index)
+        .map_err(ControllerError::Invalid)
 }
 
 impl Controller for FuzzyController {
@@ -521,7 +527,7 @@ mod tests {
             rule_base: "anti_rollover_e_ec.toml".into(),
             outputs: vec![FuzzyOutput {
                 output: "u".into(),
-                drive: Drive::Cylinders,
+                drive: FuzzyOutputTarget::Cylinders,
                 groups: Some(vec![LegKind::Rear, LegKind::Bogie]),
                 gain_m_s: 0.1,
             }],
@@ -546,25 +552,25 @@ mod tests {
             outputs: vec![
                 FuzzyOutput {
                     output: "FIRST".into(),
-                    drive: Drive::Cylinders,
+                    drive: FuzzyOutputTarget::Cylinders,
                     groups: Some(vec![LegKind::Front]),
                     gain_m_s: 0.1,
                 },
                 FuzzyOutput {
                     output: "SECOND".into(),
-                    drive: Drive::Cylinders,
+                    drive: FuzzyOutputTarget::Cylinders,
                     groups: Some(vec![LegKind::Bogie]),
                     gain_m_s: 0.1,
                 },
                 FuzzyOutput {
                     output: "END".into(),
-                    drive: Drive::Cylinders,
+                    drive: FuzzyOutputTarget::Cylinders,
                     groups: Some(vec![LegKind::Rear]),
                     gain_m_s: 0.1,
                 },
                 FuzzyOutput {
                     output: "SPEED".into(),
-                    drive: Drive::SpeedLimit,
+                    drive: FuzzyOutputTarget::SpeedLimit,
                     groups: None,
                     gain_m_s: 2.0,
                 },
@@ -596,7 +602,7 @@ mod tests {
             rule_base: "x.toml".into(),
             outputs: vec![FuzzyOutput {
                 output: "v".into(),
-                drive: Drive::Cylinders,
+                drive: FuzzyOutputTarget::Cylinders,
                 groups: None,
                 gain_m_s: 0.1,
             }],

@@ -95,7 +95,7 @@ pub use fmu::FmuController;
 pub use fmu::{FmuConfig, FmuError};
 pub use fuzzy::{Fis, FisError};
 pub use fuzzy_controller::{
-    Drive, FuzzyConfig, FuzzyController, FuzzyInput, FuzzyOutput, FuzzySignal,
+    FuzzyConfig, FuzzyController, FuzzyInput, FuzzyOutput, FuzzyOutputTarget, FuzzySignal,
 };
 pub use none::NoControl;
 pub use pid::{OutputMode, Pid, PidConfig, PidController, PidGains, PidStep};

@@ -87,11 +87,16 @@ pub struct CylinderSpec {
     pub damping_n_s_m: f64,
 }
 
-/// Problems found by [`CylinderSpec::validate`], one line each.
+/// Problems found by [`CylinderSpec::validate`], each at its field's name.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("invalid cylinder spec: {}", .problems.join("; "))]
+#[error("invalid cylinder spec: {}", problem_list(.problems))]
 pub struct CylinderSpecError {
-    pub problems: Vec<String>,
+    pub problems: Vec<chassis_model::Problem>,
+}
+
+fn problem_list(problems: &[chassis_model::Problem]) -> String {
+    let lines: Vec<String> = problems.iter().map(ToString::to_string).collect();
+    lines.join("; ")
 }
 
 impl CylinderSpec {
@@ -118,9 +123,9 @@ impl CylinderSpec {
         }
     }
 
-    /// The cylinder of one leg of a chassis: bore, rod, supply, flow and oil from its
-    /// description, the stroke from the leg's mounting triangle, valve and servo as in
-    /// [`CylinderSpec::paper`].
+    /// The cylinder of one leg of a chassis: bore, rod, supply, flow, valve, servo, cushions
+    /// and oil from its description (`[hydraulics]`), the stroke from the leg's mounting
+    /// triangle.
     pub fn from_chassis(chassis: &chassis_model::Chassis, kind: chassis_model::LegKind) -> Self {
         let h = &chassis.description().hydraulics;
         let (min_length_m, max_length_m) = chassis.mechanism(kind).stroke_limits();
@@ -129,13 +134,15 @@ impl CylinderSpec {
             rod_m: h.rod_m,
             supply_pressure_pa: h.supply_pressure_pa,
             pump_flow_m3_s: h.pump_flow_l_min / 1000.0 / 60.0,
+            valve_time_constant_s: h.valve_time_constant_s,
             min_length_m,
             max_length_m,
+            servo_gain_per_s: h.servo_gain_per_s,
+            end_band_m: h.end_band_m,
             bulk_modulus_pa: h.bulk_modulus_pa,
             hose_volume_m3: h.hose_volume_l / 1000.0,
             dead_volume_m3: h.dead_volume_l / 1000.0,
             damping_n_s_m: h.damping_n_s_m,
-            ..Self::paper(min_length_m, max_length_m)
         }
     }
 
@@ -179,72 +186,82 @@ impl CylinderSpec {
         self.bulk_modulus_pa * (ap * ap / piston_side + aa * aa / rod_side)
     }
 
-    /// Every problem with the spec. Besides signs and ordering, the servo gain K and valve lag τ
-    /// must satisfy K·τ ≤ 1/4: the loop `τ·s² + s + K` is then overdamped, so a length target is
-    /// approached without overshoot.
+    /// Every problem with the spec, each at its field's name. Besides signs and ordering, the
+    /// servo gain K and valve lag τ must satisfy K·τ ≤ 1/4: the loop `τ·s² + s + K` is then
+    /// overdamped, so a length target is approached without overshoot.
     pub fn validate(&self) -> Result<(), CylinderSpecError> {
-        let mut problems = Vec::new();
-        let mut positive = |name: &str, v: f64| {
-            if !(v.is_finite() && v > 0.0) {
-                problems.push(format!("{name} must be a positive number, got {v}"));
-            }
-        };
-        positive("bore_m", self.bore_m);
-        positive("rod_m", self.rod_m);
-        positive("supply_pressure_pa", self.supply_pressure_pa);
-        positive("pump_flow_m3_s", self.pump_flow_m3_s);
-        positive("min_length_m", self.min_length_m);
-        positive("max_length_m", self.max_length_m);
-        positive("servo_gain_per_s", self.servo_gain_per_s);
-        positive("bulk_modulus_pa", self.bulk_modulus_pa);
-        let mut non_negative = |name: &str, v: f64| {
-            if !(v.is_finite() && v >= 0.0) {
-                problems.push(format!("{name} must be >= 0, got {v}"));
-            }
-        };
-        non_negative("valve_time_constant_s", self.valve_time_constant_s);
-        non_negative("hose_volume_m3", self.hose_volume_m3);
-        non_negative("damping_n_s_m", self.damping_n_s_m);
+        let mut c = chassis_model::Checks::new();
+        for (key, v) in [
+            ("bore_m", self.bore_m),
+            ("rod_m", self.rod_m),
+            ("supply_pressure_pa", self.supply_pressure_pa),
+            ("pump_flow_m3_s", self.pump_flow_m3_s),
+            ("min_length_m", self.min_length_m),
+            ("max_length_m", self.max_length_m),
+            ("servo_gain_per_s", self.servo_gain_per_s),
+            ("bulk_modulus_pa", self.bulk_modulus_pa),
+        ] {
+            c.positive(key, v);
+        }
+        for (key, v) in [
+            ("valve_time_constant_s", self.valve_time_constant_s),
+            ("hose_volume_m3", self.hose_volume_m3),
+            ("damping_n_s_m", self.damping_n_s_m),
+        ] {
+            c.non_negative(key, v);
+        }
         if !(self.dead_volume_m3.is_finite() && self.dead_volume_m3 + self.hose_volume_m3 > 0.0) {
-            problems.push(format!(
-                "dead_volume_m3 + hose_volume_m3 must be positive (a chamber never holds no \
-                 oil), got {} + {}",
-                self.dead_volume_m3, self.hose_volume_m3
-            ));
+            c.fail(
+                "dead_volume_m3",
+                format!(
+                    "with hose_volume_m3 must be positive (a chamber never holds no oil), got {} \
+                     + {}",
+                    self.dead_volume_m3, self.hose_volume_m3
+                ),
+            );
         }
         if self.rod_m >= self.bore_m {
-            problems.push(format!(
-                "rod_m ({}) must be smaller than bore_m ({})",
-                self.rod_m, self.bore_m
-            ));
+            c.fail(
+                "rod_m",
+                format!(
+                    "{} must be smaller than bore_m ({})",
+                    self.rod_m, self.bore_m
+                ),
+            );
         }
         if self.min_length_m >= self.max_length_m {
-            problems.push(format!(
-                "min_length_m ({}) must be smaller than max_length_m ({})",
-                self.min_length_m, self.max_length_m
-            ));
+            c.fail(
+                "min_length_m",
+                format!(
+                    "{} must be smaller than max_length_m ({})",
+                    self.min_length_m, self.max_length_m
+                ),
+            );
         }
         let half_stroke = 0.5 * (self.max_length_m - self.min_length_m);
         if !(self.end_band_m.is_finite() && self.end_band_m >= 0.0 && self.end_band_m < half_stroke)
         {
-            problems.push(format!(
-                "end_band_m ({}) must be >= 0 and less than half the stroke ({half_stroke})",
-                self.end_band_m
-            ));
+            c.fail(
+                "end_band_m",
+                format!(
+                    "{} must be >= 0 and less than half the stroke ({half_stroke})",
+                    self.end_band_m
+                ),
+            );
         }
         let tau = self.valve_time_constant_s;
         if self.servo_gain_per_s * tau > 0.25 {
-            problems.push(format!(
-                "servo_gain_per_s · valve_time_constant_s = {} exceeds 0.25: the length servo \
-                 would overshoot",
-                self.servo_gain_per_s * tau
-            ));
+            c.fail(
+                "servo_gain_per_s",
+                format!(
+                    "times valve_time_constant_s is {}, above 0.25: the length servo would \
+                     overshoot",
+                    self.servo_gain_per_s * tau
+                ),
+            );
         }
-        if problems.is_empty() {
-            Ok(())
-        } else {
-            Err(CylinderSpecError { problems })
-        }
+        c.into_result()
+            .map_err(|problems| CylinderSpecError { problems })
     }
 }
 
@@ -560,11 +577,47 @@ mod tests {
             chassis_model::LegKind::Bogie,
         ] {
             let spec = CylinderSpec::from_chassis(&chassis, kind);
+            // The valve, servo and cushions the chassis file states are the paper cylinder's.
+            let paper = CylinderSpec::paper(spec.min_length_m, spec.max_length_m);
+            assert_eq!(
+                [
+                    spec.valve_time_constant_s,
+                    spec.servo_gain_per_s,
+                    spec.end_band_m
+                ],
+                [
+                    paper.valve_time_constant_s,
+                    paper.servo_gain_per_s,
+                    paper.end_band_m
+                ]
+            );
             assert!((spec.max_push_n() - r.max_push_n).abs() < 1e-6);
             assert!((spec.max_pull_n() - r.max_pull_n).abs() < 1e-6);
             assert!((spec.max_retract_speed_m_s() - r.max_retract_speed_m_s).abs() < 1e-12);
             assert_eq!(spec.validate(), Ok(()));
         }
+    }
+
+    #[test]
+    fn the_valve_servo_and_cushions_are_the_chassis_files() {
+        let mut desc = chassis_model::Chassis::default_asset()
+            .expect("shipped chassis")
+            .description()
+            .clone();
+        desc.hydraulics.valve_time_constant_s = 0.05;
+        desc.hydraulics.servo_gain_per_s = 4.0;
+        desc.hydraulics.end_band_m = 0.002;
+        let chassis =
+            chassis_model::Chassis::from_description(desc, "slower valve").expect("valid");
+        let spec = CylinderSpec::from_chassis(&chassis, chassis_model::LegKind::Rear);
+        assert_eq!(
+            [
+                spec.valve_time_constant_s,
+                spec.servo_gain_per_s,
+                spec.end_band_m
+            ],
+            [0.05, 4.0, 0.002]
+        );
     }
 
     #[test]
@@ -712,8 +765,18 @@ mod tests {
         s.dead_volume_m3 = 0.0;
         s.hose_volume_m3 = 0.0;
         let err = s.validate().expect_err("invalid");
-        // rod, order, band vs stroke, overshoot, a chamber without oil
-        assert_eq!(err.problems.len(), 5, "{err}");
+        let keys: Vec<&str> = err.problems.iter().map(|p| p.key.as_str()).collect();
+        assert_eq!(
+            keys,
+            [
+                "dead_volume_m3",
+                "rod_m",
+                "min_length_m",
+                "end_band_m",
+                "servo_gain_per_s"
+            ],
+            "{err}"
+        );
         assert!(Cylinder::new(s, 0.6).is_err());
         let mut s = spec();
         s.bore_m = f64::NAN;

@@ -1,141 +1,51 @@
-//! Validation of a chassis description: every problem, each with its key path.
+//! Validation of a chassis description: every problem, each with its key path. [`problems`]
+//! is a list of named checks, one per part of the description, in file order.
 
 use super::{Side, Tyre, bogie_mechanism, front_mechanism, inertials, rear_mechanism, total_mass};
-use crate::description::{ChassisDescription, MassProps, WaistAxis};
+use crate::check::Checks;
+use crate::description::{
+    ChassisDescription, Drive, FrameBody, Geometry, Hydraulics, MassProps, Waist, WaistAxis, Wheel,
+};
 use crate::error::Problem;
 
 /// The mounting triangle must stay this far from folding flat over the swing range.
 const MIN_INCLUDED_ANGLE_DEG: f64 = 5.0;
 /// Body masses must add up to the full load within this.
 const MASS_TOLERANCE_KG: f64 = 0.5;
-
-/// The largest magnitude of any number in a description, in its SI unit. The largest real
-/// values are the oil's and the lines' bulk moduli, about 1.5e9 Pa; a value far beyond is a slip
-/// of the exponent (`1e308` for `0.308`), and would reach the physics engine as an infinity.
-const MAX_MAGNITUDE: f64 = 1e12;
-
-#[derive(Default)]
-struct Checker {
-    problems: Vec<Problem>,
-}
-
-impl Checker {
-    fn fail(&mut self, key: impl Into<String>, message: impl Into<String>) {
-        self.problems.push(Problem {
-            key: key.into(),
-            message: message.into(),
-        });
-    }
-
-    fn finite(&mut self, key: &str, v: f64) -> bool {
-        if !v.is_finite() {
-            self.fail(key, format!("must be a finite number, found {v}"));
-            false
-        } else if v.abs() > MAX_MAGNITUDE {
-            self.fail(
-                key,
-                format!("{v:e} is no size of this machine (every value is below {MAX_MAGNITUDE:e} in SI units)"),
-            );
-            false
-        } else {
-            true
-        }
-    }
-
-    fn positive(&mut self, key: &str, v: f64) {
-        if self.finite(key, v) && v <= 0.0 {
-            self.fail(key, format!("must be positive, found {v}"));
-        }
-    }
-
-    fn non_negative(&mut self, key: &str, v: f64) {
-        if self.finite(key, v) && v < 0.0 {
-            self.fail(key, format!("must not be negative, found {v}"));
-        }
-    }
-
-    fn finite_all(&mut self, key: &str, v: &[f64]) {
-        for (i, x) in v.iter().enumerate() {
-            self.finite(&format!("{key}[{i}]"), *x);
-        }
-    }
-
-    fn range(&mut self, key: &str, min: f64, max: f64, lo: f64, hi: f64) {
-        let (kmin, kmax) = (format!("{key}_min_deg"), format!("{key}_max_deg"));
-        if !(self.finite(&kmin, min) & self.finite(&kmax, max)) {
-            return;
-        }
-        if min >= max {
-            self.fail(
-                &kmin,
-                format!("must be less than {kmax} = {max}, found {min}"),
-            );
-        }
-        if min < lo || max > hi {
-            self.fail(
-                key.to_string() + "_min_deg/_max_deg",
-                format!("swing range {min}..{max}° must lie within {lo}..{hi}°"),
-            );
-        }
-    }
-
-    fn inertial(&mut self, key: &str, m: &MassProps) {
-        self.positive(&format!("{key}.mass_kg"), m.mass_kg);
-        self.finite_all(&format!("{key}.cm_m"), &m.cm_m);
-        let k = format!("{key}.inertia_kg_m2");
-        for (i, v) in m.inertia_kg_m2.iter().enumerate() {
-            self.positive(&format!("{k}[{i}]"), *v);
-        }
-        principal_moments(self, &k, m.inertia_kg_m2);
-    }
-}
-
-/// Principal moments of a real body satisfy the triangle inequality.
-fn principal_moments(c: &mut Checker, key: &str, i: [f64; 3]) {
-    let [a, b, d] = i;
-    let slack = 1e-9 * (a + b + d);
-    if a + b + slack < d || a + d + slack < b || b + d + slack < a {
-        c.fail(
-            key,
-            format!("{i:?} violates the triangle inequality no real body can break"),
-        );
-    }
-}
-
-fn waist_axis(c: &mut Checker, key: &str, axis: &WaistAxis) {
-    match *axis {
-        WaistAxis::Locked => {}
-        WaistAxis::Free { min_deg, max_deg } => waist_range(c, key, min_deg, max_deg),
-        WaistAxis::Actuated {
-            min_deg,
-            max_deg,
-            max_rate_deg_s,
-            max_torque_n_m,
-        } => {
-            waist_range(c, key, min_deg, max_deg);
-            c.positive(&format!("{key}.max_rate_deg_s"), max_rate_deg_s);
-            c.positive(&format!("{key}.max_torque_n_m"), max_torque_n_m);
-        }
-    }
-}
-
-fn waist_range(c: &mut Checker, key: &str, min: f64, max: f64) {
-    let ok = c.finite(&format!("{key}.min_deg"), min) & c.finite(&format!("{key}.max_deg"), max);
-    if ok && !(min < 0.0 && 0.0 < max && min >= -90.0 && max <= 90.0) {
-        c.fail(
-            key,
-            format!("limits {min}..{max}° must contain 0 strictly and lie within -90..90°"),
-        );
-    }
-}
+/// The length servo with the valve's lag, `τ·s² + s + K`, is overdamped while `K·τ` is at most
+/// this: a length target is then approached without overshoot.
+const MAX_SERVO_GAIN_TIMES_LAG: f64 = 0.25;
 
 /// Every problem with a description, in file order. Empty when it is valid.
 pub fn problems(d: &ChassisDescription) -> Vec<Problem> {
-    let mut c = Checker::default();
+    let mut c = Checks::new();
+    name(&mut c, d);
+    geometry(&mut c, &d.geometry);
+    wheel(&mut c, &d.wheel);
+    bodies(&mut c, d);
+    waist(&mut c, &d.waist);
+    legs(&mut c, d);
+    hydraulics(&mut c, &d.hydraulics);
+    drive(&mut c, &d.drive);
+    nominal_pose(&mut c, d);
+    mountings(&mut c, d);
+    c.positive("full_load_mass_kg", d.full_load_mass_kg);
+    tyres(&mut c, d);
+    // The mechanisms and the masses' sum only make sense once their inputs are sane.
+    if c.is_empty() {
+        mechanisms(&mut c, d);
+        mass_balance(&mut c, d);
+    }
+    c.into_problems()
+}
+
+fn name(c: &mut Checks, d: &ChassisDescription) {
     if d.name.trim().is_empty() {
         c.fail("name", "must not be empty");
     }
-    let g = &d.geometry;
+}
+
+fn geometry(c: &mut Checks, g: &Geometry) {
     c.positive("geometry.track_m", g.track_m);
     c.positive("geometry.waist_to_front_pivot_m", g.waist_to_front_pivot_m);
     c.finite("geometry.front_pivot_z_m", g.front_pivot_z_m);
@@ -157,72 +67,153 @@ pub fn problems(d: &ChassisDescription) -> Vec<Problem> {
             ),
         );
     }
+}
 
-    let w = &d.wheel;
+fn wheel(c: &mut Checks, w: &Wheel) {
     c.positive("wheel.radius_m", w.radius_m);
     c.positive("wheel.width_m", w.width_m);
     c.positive("wheel.mass_kg", w.mass_kg);
     for (i, v) in w.inertia_kg_m2.iter().enumerate() {
         c.positive(&format!("wheel.inertia_kg_m2[{i}]"), *v);
     }
-    principal_moments(&mut c, "wheel.inertia_kg_m2", w.inertia_kg_m2);
+    principal_moments(c, "wheel.inertia_kg_m2", w.inertia_kg_m2);
     c.positive("wheel.friction", w.friction);
     c.positive("wheel.radial_stiffness_n_m", w.radial_stiffness_n_m);
     c.non_negative("wheel.radial_damping_n_s_m", w.radial_damping_n_s_m);
     c.positive("wheel.radial_travel_m", w.radial_travel_m);
     c.positive("wheel.brake_torque_n_m", w.brake_torque_n_m);
+}
 
+/// Every body's mass properties, then the frames' boxes.
+fn bodies(c: &mut Checks, d: &ChassisDescription) {
     for (key, m) in inertials(d) {
-        c.inertial(key, m);
+        inertial(c, key, m);
     }
-    for (key, f) in [
-        ("rear_frame", &d.rear_frame),
-        ("front_frame", &d.front_frame),
-    ] {
-        c.finite_all(&format!("{key}.box_center_m"), &f.box_center_m);
-        for (i, v) in f.box_half_extents_m.iter().enumerate() {
-            c.positive(&format!("{key}.box_half_extents_m[{i}]"), *v);
+    frame_box(c, "rear_frame", &d.rear_frame);
+    frame_box(c, "front_frame", &d.front_frame);
+}
+
+fn inertial(c: &mut Checks, key: &str, m: &MassProps) {
+    c.positive(&format!("{key}.mass_kg"), m.mass_kg);
+    c.finite_all(&format!("{key}.cm_m"), &m.cm_m);
+    let k = format!("{key}.inertia_kg_m2");
+    for (i, v) in m.inertia_kg_m2.iter().enumerate() {
+        c.positive(&format!("{k}[{i}]"), *v);
+    }
+    principal_moments(c, &k, m.inertia_kg_m2);
+}
+
+/// Principal moments of a real body satisfy the triangle inequality.
+fn principal_moments(c: &mut Checks, key: &str, i: [f64; 3]) {
+    let [a, b, d] = i;
+    let slack = 1e-9 * (a + b + d);
+    if a + b + slack < d || a + d + slack < b || b + d + slack < a {
+        c.fail(
+            key,
+            format!("{i:?} violates the triangle inequality no real body can break"),
+        );
+    }
+}
+
+fn frame_box(c: &mut Checks, key: &str, f: &FrameBody) {
+    c.finite_all(&format!("{key}.box_center_m"), &f.box_center_m);
+    for (i, v) in f.box_half_extents_m.iter().enumerate() {
+        c.positive(&format!("{key}.box_half_extents_m[{i}]"), *v);
+    }
+}
+
+fn waist(c: &mut Checks, w: &Waist) {
+    waist_axis(c, "waist.yaw", &w.yaw);
+    waist_axis(c, "waist.pitch", &w.pitch);
+    waist_axis(c, "waist.roll", &w.roll);
+}
+
+fn waist_axis(c: &mut Checks, key: &str, axis: &WaistAxis) {
+    match *axis {
+        WaistAxis::Locked => {}
+        WaistAxis::Free { min_deg, max_deg } => waist_range(c, key, min_deg, max_deg),
+        WaistAxis::Actuated {
+            min_deg,
+            max_deg,
+            max_rate_deg_s,
+            max_torque_n_m,
+        } => {
+            waist_range(c, key, min_deg, max_deg);
+            c.positive(&format!("{key}.max_rate_deg_s"), max_rate_deg_s);
+            c.positive(&format!("{key}.max_torque_n_m"), max_torque_n_m);
         }
     }
+}
 
-    waist_axis(&mut c, "waist.yaw", &d.waist.yaw);
-    waist_axis(&mut c, "waist.pitch", &d.waist.pitch);
-    waist_axis(&mut c, "waist.roll", &d.waist.roll);
+fn waist_range(c: &mut Checks, key: &str, min: f64, max: f64) {
+    let ok = c.finite(&format!("{key}.min_deg"), min) & c.finite(&format!("{key}.max_deg"), max);
+    if ok && !(min < 0.0 && 0.0 < max && min >= -90.0 && max <= 90.0) {
+        c.fail(
+            key,
+            format!("limits {min}..{max}° must contain 0 strictly and lie within -90..90°"),
+        );
+    }
+}
 
-    c.positive("rear_leg.length_m", d.rear_leg.length_m);
-    c.range(
+/// The legs' lengths, the bogie's arms and every swing range.
+fn legs(c: &mut Checks, d: &ChassisDescription) {
+    let (rear, front, bogie) = (&d.rear_leg, &d.front_leg, &d.bogie);
+    c.positive("rear_leg.length_m", rear.length_m);
+    swing_range(
+        c,
         "rear_leg.swing",
-        d.rear_leg.swing_min_deg,
-        d.rear_leg.swing_max_deg,
-        0.0,
+        rear.swing_min_deg,
+        rear.swing_max_deg,
         90.0,
     );
-    c.positive("front_leg.length_m", d.front_leg.length_m);
-    c.range(
+    c.positive("front_leg.length_m", front.length_m);
+    swing_range(
+        c,
         "front_leg.swing",
-        d.front_leg.swing_min_deg,
-        d.front_leg.swing_max_deg,
-        0.0,
+        front.swing_min_deg,
+        front.swing_max_deg,
         90.0,
     );
-    c.positive("bogie.arm_length_m", d.bogie.arm_length_m);
-    if c.finite("bogie.arm_angle_deg", d.bogie.arm_angle_deg)
-        && !(0.0 < d.bogie.arm_angle_deg && d.bogie.arm_angle_deg < 180.0)
+    c.positive("bogie.arm_length_m", bogie.arm_length_m);
+    if c.finite("bogie.arm_angle_deg", bogie.arm_angle_deg)
+        && !(0.0 < bogie.arm_angle_deg && bogie.arm_angle_deg < 180.0)
     {
         c.fail(
             "bogie.arm_angle_deg",
             "must lie strictly between 0 and 180°",
         );
     }
-    c.range(
+    swing_range(
+        c,
         "bogie.swing",
-        d.bogie.swing_min_deg,
-        d.bogie.swing_max_deg,
-        0.0,
+        bogie.swing_min_deg,
+        bogie.swing_max_deg,
         180.0,
     );
+}
 
-    let h = &d.hydraulics;
+/// A swing range `key_min_deg..key_max_deg`, ordered and within `0..hi` degrees.
+fn swing_range(c: &mut Checks, key: &str, min: f64, max: f64, hi: f64) {
+    let (kmin, kmax) = (format!("{key}_min_deg"), format!("{key}_max_deg"));
+    if !(c.finite(&kmin, min) & c.finite(&kmax, max)) {
+        return;
+    }
+    if min >= max {
+        c.fail(
+            &kmin,
+            format!("must be less than {kmax} = {max}, found {min}"),
+        );
+    }
+    if min < 0.0 || max > hi {
+        c.fail(
+            &format!("{key}_min_deg/_max_deg"),
+            format!("swing range {min}..{max}° must lie within 0..{hi}°"),
+        );
+    }
+}
+
+/// The cylinders, their supply, their oil and their valves.
+fn hydraulics(c: &mut Checks, h: &Hydraulics) {
     c.positive("hydraulics.bore_m", h.bore_m);
     c.positive("hydraulics.rod_m", h.rod_m);
     if h.rod_m >= h.bore_m {
@@ -241,8 +232,28 @@ pub fn problems(d: &ChassisDescription) -> Vec<Problem> {
     c.non_negative("hydraulics.hose_volume_l", h.hose_volume_l);
     c.positive("hydraulics.dead_volume_l", h.dead_volume_l);
     c.non_negative("hydraulics.damping_n_s_m", h.damping_n_s_m);
+    valve_and_servo(c, h);
+}
 
-    let dr = &d.drive;
+/// The valve's lag, the length servo's gain (overdamped together) and the stroke-end cushion.
+fn valve_and_servo(c: &mut Checks, h: &Hydraulics) {
+    c.non_negative("hydraulics.valve_time_constant_s", h.valve_time_constant_s);
+    c.positive("hydraulics.servo_gain_per_s", h.servo_gain_per_s);
+    c.non_negative("hydraulics.end_band_m", h.end_band_m);
+    let product = h.servo_gain_per_s * h.valve_time_constant_s;
+    if product > MAX_SERVO_GAIN_TIMES_LAG {
+        c.fail(
+            "hydraulics.servo_gain_per_s",
+            format!(
+                "{} with valve_time_constant_s = {} gives K·τ = {product}, above \
+                 {MAX_SERVO_GAIN_TIMES_LAG}: the length servo would overshoot",
+                h.servo_gain_per_s, h.valve_time_constant_s
+            ),
+        );
+    }
+}
+
+fn drive(c: &mut Checks, dr: &Drive) {
     c.positive(
         "drive.motor_displacement_cc_rev",
         dr.motor_displacement_cc_rev,
@@ -255,7 +266,10 @@ pub fn problems(d: &ChassisDescription) -> Vec<Problem> {
     c.non_negative("drive.speed_gain", dr.speed_gain);
     c.non_negative("drive.speed_integral_per_s", dr.speed_integral_per_s);
     c.non_negative("drive.anti_spin_slip", dr.anti_spin_slip);
+}
 
+/// Every swing of the assembly pose within its leg's range.
+fn nominal_pose(c: &mut Checks, d: &ChassisDescription) {
     let p = &d.nominal_pose;
     for (key, v, lo, hi) in [
         (
@@ -284,7 +298,10 @@ pub fn problems(d: &ChassisDescription) -> Vec<Problem> {
             );
         }
     }
+}
 
+/// The cylinders' mounting points, finite.
+fn mountings(c: &mut Checks, d: &ChassisDescription) {
     for (key, mount) in [
         ("rear_leg.cylinder", &d.rear_leg.cylinder),
         ("front_leg.cylinder", &d.front_leg.cylinder),
@@ -293,31 +310,9 @@ pub fn problems(d: &ChassisDescription) -> Vec<Problem> {
         c.finite_all(&format!("{key}.base_m"), &mount.base_m);
         c.finite_all(&format!("{key}.rod_end_m"), &mount.rod_end_m);
     }
-    c.positive("full_load_mass_kg", d.full_load_mass_kg);
-
-    tyres(&mut c, d);
-
-    // The mechanisms only make sense once their inputs are sane.
-    if c.problems.is_empty() {
-        mechanisms(&mut c, d);
-        let total = total_mass(d);
-        // Written so a NaN on either side fails too.
-        let agrees = (total - d.full_load_mass_kg).abs() <= MASS_TOLERANCE_KG;
-        if !agrees {
-            c.fail(
-                "full_load_mass_kg",
-                format!(
-                    "{} kg, but the bodies add up to {total:.2} kg (frames, 6 legs, 6 wheels, 6 \
-                     cylinders)",
-                    d.full_load_mass_kg
-                ),
-            );
-        }
-    }
-    c.problems
 }
 
-fn tyres(c: &mut Checker, d: &ChassisDescription) {
+fn tyres(c: &mut Checks, d: &ChassisDescription) {
     for (key, pair, side) in [
         (
             "tyres.tilt_axis_right",
@@ -343,19 +338,20 @@ fn tyres(c: &mut Checker, d: &ChassisDescription) {
     }
 }
 
-fn mechanisms(c: &mut Checker, d: &ChassisDescription) {
+/// Each mounting triangle over its swing range, its stroke against the cylinder's dead length,
+/// and the cushion against its stroke.
+fn mechanisms(c: &mut Checks, d: &ChassisDescription) {
     let min_angle = MIN_INCLUDED_ANGLE_DEG.to_radians();
+    let h = &d.hydraulics;
     for (key, m) in [
         ("rear_leg.cylinder", rear_mechanism(d)),
         ("front_leg.cylinder", front_mechanism(d)),
         ("bogie.cylinder", bogie_mechanism(d)),
     ] {
-        for p in m.problems(min_angle) {
-            c.fail(key, p);
-        }
+        m.check(c, key, min_angle);
         let (lo, hi) = m.stroke_limits();
         let stroke = hi - lo;
-        if lo - stroke < d.hydraulics.min_dead_length_m - 1e-9 {
+        if lo - stroke < h.min_dead_length_m - 1e-9 {
             c.fail(
                 key,
                 format!(
@@ -363,10 +359,37 @@ fn mechanisms(c: &mut Checker, d: &ChassisDescription) {
                      {lo:.3} m, leaving {:.3} m for gland and piston, less than \
                      hydraulics.min_dead_length_m = {}",
                     lo - stroke,
-                    d.hydraulics.min_dead_length_m
+                    h.min_dead_length_m
                 ),
             );
         }
+        if h.end_band_m >= 0.5 * stroke {
+            c.fail(
+                "hydraulics.end_band_m",
+                format!(
+                    "{} m leaves no stroke between the cushions of {key} (a stroke of \
+                     {stroke:.3} m): it must be under half of every stroke",
+                    h.end_band_m
+                ),
+            );
+        }
+    }
+}
+
+/// The bodies' masses add up to the full load.
+fn mass_balance(c: &mut Checks, d: &ChassisDescription) {
+    let total = total_mass(d);
+    // Written so a NaN on either side fails too.
+    let agrees = (total - d.full_load_mass_kg).abs() <= MASS_TOLERANCE_KG;
+    if !agrees {
+        c.fail(
+            "full_load_mass_kg",
+            format!(
+                "{} kg, but the bodies add up to {total:.2} kg (frames, 6 legs, 6 wheels, 6 \
+                 cylinders)",
+                d.full_load_mass_kg
+            ),
+        );
     }
 }
 
@@ -480,6 +503,40 @@ mod tests {
         });
         // A stroke too long for its retracted length.
         rejects("bogie.cylinder", |d| d.hydraulics.min_dead_length_m = 0.6);
+        rejects("hydraulics.valve_time_constant_s", |d| {
+            d.hydraulics.valve_time_constant_s = -0.01
+        });
+        rejects("hydraulics.servo_gain_per_s", |d| {
+            d.hydraulics.servo_gain_per_s = 0.0
+        });
+        // 10 /s with a 30 ms valve: K·τ = 0.3, a servo that overshoots its length target.
+        rejects("hydraulics.servo_gain_per_s", |d| {
+            d.hydraulics.servo_gain_per_s = 10.0
+        });
+        // Cushions of 3 cm meet in the middle of the bogie's 51 mm stroke.
+        rejects("hydraulics.end_band_m", |d| d.hydraulics.end_band_m = 0.03);
+        rejects("hydraulics.end_band_m", |d| {
+            d.hydraulics.end_band_m = f64::NAN
+        });
+    }
+
+    /// A chassis file written before the valve, servo and cushion were keys of its own reads
+    /// as the values they had in code, which the shipped file now states.
+    #[test]
+    fn the_valve_servo_and_cushion_default_to_the_shipped_values() {
+        let shipped = desc();
+        let h = &shipped.hydraulics;
+        assert_eq!(
+            [h.valve_time_constant_s, h.servo_gain_per_s, h.end_band_m],
+            [0.030, 5.0, 0.005]
+        );
+        let older = DEFAULT_CHASSIS_TOML
+            .replace("valve_time_constant_s = 0.030\n", "")
+            .replace("servo_gain_per_s = 5.0\n", "")
+            .replace("end_band_m = 0.005\n", "");
+        assert!(!older.contains("servo_gain_per_s ="));
+        let read: ChassisDescription = toml::from_str(&older).expect("parses");
+        assert_eq!(read, shipped);
     }
 
     #[test]

@@ -2,6 +2,7 @@
 
 use crate::error::{ControllerError, Problem};
 use crate::fuzzy::Fis;
+use chassis_model::Checks;
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
@@ -178,13 +179,16 @@ impl Default for AntiRolloverConfig {
 impl AntiRolloverConfig {
     /// Every problem that needs no rule base and no chassis, keys prefixed with `prefix`.
     pub(crate) fn problems(&self, prefix: &str) -> Vec<Problem> {
-        let mut out = Vec::new();
-        let mut bad = |key: &str, message: String| {
-            out.push(Problem {
-                key: format!("{prefix}.{key}"),
-                message,
-            })
-        };
+        let mut c = Checks::under(prefix);
+        self.check_signs(&mut c);
+        self.check_angles(&mut c);
+        self.check_drives_something(&mut c);
+        c.into_problems()
+    }
+
+    /// Gains, time constants and rates: finite and not negative (a negative gain would
+    /// silently invert the sign convention); the PID's rate limit above zero.
+    fn check_signs(&self, c: &mut Checks) {
         let non_negative = [
             ("release_s", self.release_s),
             ("rate_filter_s", self.rate_filter_s),
@@ -207,29 +211,32 @@ impl AntiRolloverConfig {
             ("speed_limit.rise_m_s2", self.speed_limit.rise_m_s2),
         ];
         for (key, v) in non_negative {
-            // A negative gain would silently invert the sign convention.
             if !(v.is_finite() && v >= 0.0) {
-                bad(key, format!("must be finite and >= 0, got {v}"));
+                c.fail(key, format!("must be finite and >= 0, got {v}"));
             }
         }
         if !(self.pid.max_rate_m_s.is_finite() && self.pid.max_rate_m_s > 0.0) {
-            bad(
+            c.fail(
                 "pid.max_rate_m_s",
                 format!("must be > 0, got {}", self.pid.max_rate_m_s),
             );
         }
+    }
+
+    /// The edge angles within [0, 80)°, the levelling's target lean within ±45°.
+    fn check_angles(&self, c: &mut Checks) {
         for (key, deg) in [
             ("gamma_target_deg", self.gamma_target_deg),
             ("speed_limit.gamma_min_deg", self.speed_limit.gamma_min_deg),
         ] {
             if !(deg.is_finite() && (0.0..80.0).contains(&deg)) {
-                bad(key, format!("must be in [0, 80) degrees, got {deg}"));
+                c.fail(key, format!("must be in [0, 80) degrees, got {deg}"));
             }
         }
         if !(self.levelling.target_lean_deg.is_finite()
             && self.levelling.target_lean_deg.abs() < 45.0)
         {
-            bad(
+            c.fail(
                 "levelling.target_lean_deg",
                 format!(
                     "must be within ±45 degrees, got {}",
@@ -237,19 +244,21 @@ impl AntiRolloverConfig {
                 ),
             );
         }
-        // An output that drives nothing.
+    }
+
+    /// A law, or the structure as a whole, set so that it drives nothing.
+    fn check_drives_something(&self, c: &mut Checks) {
         match self.law {
-            Law::Pid if self.pid.kp == 0.0 && self.pid.ki == 0.0 && self.pid.kd == 0.0 => bad(
+            Law::Pid if self.pid.kp == 0.0 && self.pid.ki == 0.0 && self.pid.kd == 0.0 => c.fail(
                 "pid",
-                "kp, ki and kd are all 0: the stability part would drive nothing".to_string(),
+                "kp, ki and kd are all 0: the stability part would drive nothing",
             ),
-            Law::Fuzzy if self.fuzzy.rule_base.as_os_str().is_empty() => bad(
-                "fuzzy.rule_base",
-                "law = \"fuzzy\" needs a rule-base file".to_string(),
-            ),
-            Law::Fuzzy if self.fuzzy.ku_m_s == 0.0 || self.fuzzy.ke == 0.0 => bad(
+            Law::Fuzzy if self.fuzzy.rule_base.as_os_str().is_empty() => {
+                c.fail("fuzzy.rule_base", NEEDS_RULE_BASE)
+            }
+            Law::Fuzzy if self.fuzzy.ku_m_s == 0.0 || self.fuzzy.ke == 0.0 => c.fail(
                 "fuzzy",
-                "ke or ku_m_s is 0: the stability part would drive nothing".to_string(),
+                "ke or ku_m_s is 0: the stability part would drive nothing",
             ),
             _ => {}
         }
@@ -258,43 +267,45 @@ impl AntiRolloverConfig {
             && self.anticipation.gain_m_per_g == 0.0
             && !self.speed_limit.enabled
         {
-            bad(
+            c.fail(
                 "law",
                 "law = \"none\" with levelling, anticipation and speed limiting all off: the \
-                 structure would drive nothing"
-                    .to_string(),
+                 structure would drive nothing",
             );
         }
         if self.levelling.enabled && self.levelling.gain_per_s == 0.0 {
-            bad(
+            c.fail(
                 "levelling.gain_per_s",
-                "levelling is enabled with a gain of 0: it would drive nothing (set enabled = false)"
-                    .to_string(),
+                "levelling is enabled with a gain of 0: it would drive nothing (set enabled = \
+                 false)",
             );
         }
-        out
     }
 }
+
+/// What a fuzzy law without its rule base is told.
+const NEEDS_RULE_BASE: &str = "law = \"fuzzy\" needs a rule-base file";
 
 /// The fuzzy law's rule base must map (e, ec) to one output.
 pub(crate) fn check_rule_base(fis: &Fis) -> Result<(), ControllerError> {
-    if fis.inputs().len() == 2 && fis.outputs().len() == 1 {
-        return Ok(());
+    let mut c = Checks::under("controller");
+    if fis.inputs().len() != 2 || fis.outputs().len() != 1 {
+        c.fail(
+            "fuzzy.rule_base",
+            format!(
+                "the rule base `{}` has {} inputs and {} outputs; the stability law needs 2 (e, \
+                 ec) and 1",
+                fis.name(),
+                fis.inputs().len(),
+                fis.outputs().len()
+            ),
+        );
     }
-    Err(ControllerError::Invalid(vec![Problem {
-        key: "controller.fuzzy.rule_base".to_string(),
-        message: format!(
-            "the rule base `{}` has {} inputs and {} outputs; the stability law needs 2 (e, ec) and 1",
-            fis.name(),
-            fis.inputs().len(),
-            fis.outputs().len()
-        ),
-    }]))
+    c.into_result().map_err(ControllerError::Invalid)
 }
 
 pub(crate) fn missing_rule_base() -> ControllerError {
-    ControllerError::Invalid(vec![Problem {
-        key: "controller.fuzzy.rule_base".to_string(),
-        message: "law = \"fuzzy\" needs a rule-base file".to_string(),
-    }])
+    let mut c = Checks::under("controller");
+    c.fail("fuzzy.rule_base", NEEDS_RULE_BASE);
+    ControllerError::Invalid(c.into_problems())
 }

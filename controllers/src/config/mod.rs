@@ -8,6 +8,7 @@ use crate::fuzzy::Fis;
 use crate::fuzzy_controller::{FuzzyConfig, FuzzyController};
 use crate::none::NoControl;
 use crate::pid::{PidConfig, PidController};
+use chassis_model::Checks;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -81,15 +82,16 @@ impl ControllerConfig {
 }
 
 fn pid_problems(c: &PidConfig, prefix: &str) -> Vec<Problem> {
-    let mut out = Vec::new();
-    let mut bad = |key: &str, message: String| {
-        out.push(Problem {
-            key: format!("{prefix}.{key}"),
-            message,
-        })
-    };
+    let mut checks = Checks::under(prefix);
+    pid_gains(&mut checks, c);
+    pid_output(&mut checks, c);
+    pid_groups(&mut checks, c);
+    checks.into_problems()
+}
+
+fn pid_gains(checks: &mut Checks, c: &PidConfig) {
     if !c.target.is_finite() {
-        bad("target", format!("must be finite, got {}", c.target));
+        checks.fail("target", format!("must be finite, got {}", c.target));
     }
     // Negative gains would silently invert the documented sign convention.
     for (key, v) in [
@@ -99,11 +101,14 @@ fn pid_problems(c: &PidConfig, prefix: &str) -> Vec<Problem> {
         ("derivative_filter_s", c.derivative_filter_s),
     ] {
         if !(v.is_finite() && v >= 0.0) {
-            bad(key, format!("must be finite and >= 0, got {v}"));
+            checks.fail(key, format!("must be finite and >= 0, got {v}"));
         }
     }
+}
+
+fn pid_output(checks: &mut Checks, c: &PidConfig) {
     if c.output_min.is_nan() || c.output_max.is_nan() || c.output_min >= c.output_max {
-        bad(
+        checks.fail(
             "output_max",
             format!(
                 "needs output_min < output_max, got {} and {}",
@@ -112,33 +117,32 @@ fn pid_problems(c: &PidConfig, prefix: &str) -> Vec<Problem> {
         );
     }
     if !(c.output_min <= 0.0 && c.output_max >= 0.0) {
-        bad(
-            "output_min",
-            "the output limits must include 0 (no action)".to_string(),
-        );
+        checks.fail("output_min", "the output limits must include 0 (no action)");
     }
     if c.rate_limit_per_s.is_nan() || c.rate_limit_per_s <= 0.0 {
-        bad(
+        checks.fail(
             "rate_limit_per_s",
             format!("must be > 0 (inf for none), got {}", c.rate_limit_per_s),
         );
     }
+}
+
+fn pid_groups(checks: &mut Checks, c: &PidConfig) {
     if c.groups.is_empty() {
-        bad("groups", "no cylinder group to drive".to_string());
+        checks.fail("groups", "no cylinder group to drive");
     }
     for (i, g) in c.groups.iter().enumerate() {
         if c.groups[..i].contains(g) {
-            bad("groups", format!("{g:?} is listed twice"));
+            checks.fail("groups", format!("{g:?} is listed twice"));
         }
     }
     if c.level_bogies && c.groups.contains(&crate::boundary::LegKind::Bogie) {
-        bad(
+        checks.fail(
             "groups",
-            "the bogie cylinders are levelled (level_bogies = true): drive them or level them, not both"
-                .to_string(),
+            "the bogie cylinders are levelled (level_bogies = true): drive them or level them, \
+             not both",
         );
     }
-    out
 }
 
 #[cfg(test)]
@@ -255,13 +259,13 @@ pub(crate) mod tests {
             outputs: vec![
                 crate::FuzzyOutput {
                     output: "a".into(),
-                    drive: crate::Drive::Cylinders,
+                    drive: crate::FuzzyOutputTarget::Cylinders,
                     groups: Some(vec![LegKind::Rear]),
                     gain_m_s: 1.0,
                 },
                 crate::FuzzyOutput {
                     output: "b".into(),
-                    drive: crate::Drive::Cylinders,
+                    drive: crate::FuzzyOutputTarget::Cylinders,
                     groups: Some(vec![LegKind::Rear]),
                     gain_m_s: f64::INFINITY,
                 },

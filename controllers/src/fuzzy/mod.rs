@@ -23,6 +23,7 @@ mod toml_format;
 pub use error::FisError;
 pub use membership::MembershipFunction;
 
+use chassis_model::Checks;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -289,122 +290,125 @@ impl Fis {
 /// number far larger is a mistake, and each output term keeps its samples in memory.
 pub const MAX_NUM_SAMPLES: usize = 100_001;
 
+/// Every problem with a specification, each at its key.
 fn validate(spec: &FisSpec) -> Result<(), FisError> {
-    check_name("name", &spec.name)?;
+    let mut c = Checks::new();
+    check_name(&mut c, "name", &spec.name);
     if !(2..=MAX_NUM_SAMPLES).contains(&spec.num_samples) {
-        return Err(FisError::invalid(
+        c.fail(
             "num_samples",
             format!(
                 "needs 2..={MAX_NUM_SAMPLES} points, got {}",
                 spec.num_samples
             ),
-        ));
+        );
     }
-    check_variables("inputs", &spec.inputs)?;
-    check_variables("outputs", &spec.outputs)?;
+    check_variables(&mut c, "inputs", &spec.inputs);
+    check_variables(&mut c, "outputs", &spec.outputs);
     for (i, rule) in spec.rules.iter().enumerate() {
-        check_rule(&format!("rules[{i}]"), rule, spec)?;
+        check_rule(&mut c, &format!("rules[{i}]"), rule, spec);
     }
-    Ok(())
+    c.into_result().map_err(FisError::invalid_all)
 }
 
 /// Names end up between single quotes in `.fis` files, so quotes and line breaks are refused.
-fn check_name(key: &str, name: &str) -> Result<(), FisError> {
+fn check_name(c: &mut Checks, key: &str, name: &str) {
     if name.trim().is_empty() {
-        return Err(FisError::invalid(key, "the name is empty"));
-    }
-    if name.contains(['\'', '%']) || name.chars().any(char::is_control) {
-        return Err(FisError::invalid(
+        c.fail(key, "the name is empty");
+    } else if name.contains(['\'', '%']) || name.chars().any(char::is_control) {
+        c.fail(
             key,
             format!("the name `{name}` contains a quote, `%` or a control character"),
-        ));
+        );
     }
-    Ok(())
 }
 
-pub(crate) fn check_variables(key: &str, vars: &[Variable]) -> Result<(), FisError> {
+/// Each variable's name (once), its range and its terms (each named once).
+pub(crate) fn check_variables(c: &mut Checks, key: &str, vars: &[Variable]) {
     if vars.is_empty() {
-        return Err(FisError::invalid(key, "at least one variable is needed"));
+        c.fail(key, "at least one variable is needed");
     }
     for (i, v) in vars.iter().enumerate() {
         let vkey = format!("{key}[{i}]");
-        check_name(&format!("{vkey}.name"), &v.name)?;
+        check_name(c, &format!("{vkey}.name"), &v.name);
         if vars[..i].iter().any(|w| w.name == v.name) {
-            return Err(FisError::invalid(
-                format!("{vkey}.name"),
+            c.fail(
+                &format!("{vkey}.name"),
                 format!("the name `{}` is used twice", v.name),
-            ));
+            );
         }
         let [lo, hi] = v.range;
         if !(lo.is_finite() && hi.is_finite() && lo < hi) {
-            return Err(FisError::invalid(
-                format!("{vkey}.range"),
+            c.fail(
+                &format!("{vkey}.range"),
                 format!("needs finite lo < hi, got [{lo} {hi}]"),
-            ));
+            );
         }
         if v.terms.is_empty() {
-            return Err(FisError::invalid(format!("{vkey}.terms"), "no terms"));
+            c.fail(&format!("{vkey}.terms"), "no terms");
         }
         for (j, t) in v.terms.iter().enumerate() {
             let tkey = format!("{vkey}.terms[{j}].name");
-            check_name(&tkey, &t.name)?;
+            check_name(c, &tkey, &t.name);
             if v.terms[..j].iter().any(|u| u.name == t.name) {
-                return Err(FisError::invalid(
-                    tkey,
-                    format!("the term `{}` is defined twice", t.name),
-                ));
+                c.fail(&tkey, format!("the term `{}` is defined twice", t.name));
             }
         }
     }
-    Ok(())
 }
 
-fn check_rule(key: &str, rule: &Rule, spec: &FisSpec) -> Result<(), FisError> {
-    check_refs(&format!("{key}.antecedent"), &rule.antecedent, &spec.inputs)?;
+fn check_rule(c: &mut Checks, key: &str, rule: &Rule, spec: &FisSpec) {
     check_refs(
+        c,
+        &format!("{key}.antecedent"),
+        &rule.antecedent,
+        &spec.inputs,
+    );
+    check_refs(
+        c,
         &format!("{key}.consequent"),
         &rule.consequent,
         &spec.outputs,
-    )?;
+    );
     // The toolbox refuses a rule without a premise: it would fire always at full strength.
     if rule.antecedent.iter().all(|r| *r == TermRef::Any) {
-        return Err(FisError::invalid(
-            format!("{key}.antecedent"),
+        c.fail(
+            &format!("{key}.antecedent"),
             "the rule has no premise (every input is \"don't care\")",
-        ));
+        );
     }
     if !(0.0..=1.0).contains(&rule.weight) {
-        return Err(FisError::invalid(
-            format!("{key}.weight"),
+        c.fail(
+            &format!("{key}.weight"),
             format!("must lie in [0, 1], got {}", rule.weight),
-        ));
+        );
     }
-    Ok(())
 }
 
-fn check_refs(key: &str, refs: &[TermRef], vars: &[Variable]) -> Result<(), FisError> {
+/// One reference per variable, each to a term the variable has; the first that is not.
+fn check_refs(c: &mut Checks, key: &str, refs: &[TermRef], vars: &[Variable]) {
     if refs.len() != vars.len() {
-        return Err(FisError::invalid(
+        c.fail(
             key,
             format!("{} entries for {} variables", refs.len(), vars.len()),
-        ));
+        );
+        return;
     }
-    for (r, v) in refs.iter().zip(vars) {
-        if let Some(i) = r.index()
-            && i >= v.terms.len()
-        {
-            return Err(FisError::invalid(
-                key,
-                format!(
-                    "term {} of `{}` does not exist (it has {} terms)",
-                    i + 1,
-                    v.name,
-                    v.terms.len()
-                ),
-            ));
-        }
+    let missing = refs
+        .iter()
+        .zip(vars)
+        .find_map(|(r, v)| r.index().filter(|&i| i >= v.terms.len()).map(|i| (i, v)));
+    if let Some((i, v)) = missing {
+        c.fail(
+            key,
+            format!(
+                "term {} of `{}` does not exist (it has {} terms)",
+                i + 1,
+                v.name,
+                v.terms.len()
+            ),
+        );
     }
-    Ok(())
 }
 
 #[cfg(test)]

@@ -636,6 +636,22 @@ fn malformed_toml_files_name_the_key_and_problem() {
     assert!(missing.contains("outputz"), "{missing}");
 }
 
+/// A rule base with several mistakes names every one of them, not the first only.
+#[test]
+fn every_mistake_in_a_rule_base_is_named() {
+    let text = TWO_RULES
+        .replacen("range = [0, 10]", "range = [10, 0]", 1)
+        .replacen("name = \"x2\"", "name = \"x1\"", 1);
+    let err = Fis::from_toml_str(&text).unwrap_err();
+    let keys: Vec<&str> = err.problems().iter().map(|p| p.key.as_str()).collect();
+    assert_eq!(keys, ["inputs[1].name", "outputs[0].range"], "{err}");
+    let msg = err.to_string();
+    assert!(
+        msg.contains("used twice") && msg.contains("lo < hi"),
+        "{msg}"
+    );
+}
+
 fn temp_file(name: &str, text: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("controllers-fis-test-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();

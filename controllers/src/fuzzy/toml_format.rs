@@ -115,8 +115,10 @@ pub(crate) fn parse(text: &str) -> Result<Fis, FisError> {
     let inputs = variables("inputs", form.inputs)?;
     let outputs = variables("outputs", form.outputs)?;
     // Rules refer to variables by name, so the names are checked before the rules are read.
-    super::check_variables("inputs", &inputs)?;
-    super::check_variables("outputs", &outputs)?;
+    let mut names = chassis_model::Checks::new();
+    super::check_variables(&mut names, "inputs", &inputs);
+    super::check_variables(&mut names, "outputs", &outputs);
+    names.into_result().map_err(FisError::invalid_all)?;
     let rules = form
         .rules
         .into_iter()
