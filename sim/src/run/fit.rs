@@ -81,6 +81,67 @@ fn largest_offset_m(chassis: &Chassis, uphill: Side) -> f64 {
     ((room + 1e-9) * 1e3).floor().max(0.0) * 1e-3
 }
 
+/// The room each levelled pair (rear, front) has from the assembly pose, m: the most its
+/// differential offset can move either way before one of its two cylinders meets a stroke end.
+fn levelling_room_m(chassis: &Chassis, uphill: Side) -> [(LegKind, f64); 2] {
+    let nominal = Pose::nominal(chassis);
+    [LegKind::Rear, LegKind::Front].map(|kind| {
+        let m = chassis.mechanism(kind);
+        let (lo, hi) = m.stroke_limits();
+        let length = |side| m.length(nominal.swing(CylinderId::new(kind, side)));
+        let (down, up) = (length(uphill.opposite()), length(uphill));
+        let raise = (hi - down).min(up - lo);
+        let lower = (down - lo).min(hi - up);
+        (kind, raise.max(lower))
+    })
+}
+
+/// A levelling reserve that leaves no room in either pair: levelling would drive nothing for the
+/// whole run, as a gain of 0 would (which the configuration refuses).
+fn reserve_leaves_no_room(
+    chassis: &Chassis,
+    uphill: Side,
+    levelling: &controllers::anti_rollover::LevellingConfig,
+) -> Option<Problem> {
+    let rooms = levelling_room_m(chassis, uphill);
+    let most = rooms.iter().map(|r| r.1).fold(0.0, f64::max);
+    if !levelling.enabled || levelling.reserve_m < most {
+        return None;
+    }
+    let strokes: Vec<String> = [LegKind::Rear, LegKind::Front, LegKind::Bogie]
+        .into_iter()
+        .map(|kind| {
+            let (lo, hi) = chassis.mechanism(kind).stroke_limits();
+            format!("{} {:.3} m", leg_name(kind), hi - lo)
+        })
+        .collect();
+    let room: Vec<String> = rooms
+        .iter()
+        .map(|(kind, r)| format!("{} {r:.3} m", leg_name(*kind)))
+        .collect();
+    Some(Problem::new(
+        "controller.levelling.reserve_m",
+        format!(
+            "{} m leaves levelling no stroke to move in: the cylinders' strokes are {}, and from \
+             the assembly pose the levelled pairs can move {} at most, so levelling would drive \
+             nothing for the whole run (keep the reserve below {most:.3} m, or set \
+             levelling.enabled = false)",
+            levelling.reserve_m,
+            strokes.join(", "),
+            room.join(", ")
+        ),
+    ))
+}
+
+/// A leg's name as its cylinders' keys spell it.
+fn leg_name(kind: LegKind) -> &'static str {
+    match kind {
+        LegKind::Rear => "rear",
+        LegKind::Front => "front",
+        LegKind::Bogie => "bogie",
+    }
+}
+
 /// The mean roll toward the uphill side of the two frames when the pairs are offset by `u` (m):
 /// each frame's downhill wheels lowered against its uphill ones over its track, from the
 /// kinematics (every wheel staying on the ground, the small-angle rise of that side). `None` if
@@ -184,6 +245,8 @@ pub fn controller_fit(scenario: &Scenario, chassis: &Chassis) -> (Vec<Problem>, 
             }
         }
         ControllerConfig::AntiRollover(c) => {
+            let uphill = scenario.terrain.uphill_side();
+            problems.extend(reserve_leaves_no_room(chassis, uphill, &c.levelling));
             let target = c.gamma_target_deg.to_radians();
             if target > r.gamma_reachable_rad {
                 warnings.push(format!(
@@ -314,6 +377,40 @@ mod tests {
             problems.is_empty() && warnings.is_empty(),
             "{problems:?} {warnings:?}"
         );
+    }
+
+    #[test]
+    fn a_levelling_reserve_beyond_every_stroke_is_an_error_naming_the_strokes() {
+        let chassis = Chassis::default_asset().unwrap();
+        let (problems, _) = controller_fit(
+            &scenario("{ type = \"anti_rollover\", levelling = { reserve_m = 0.2 } }"),
+            &chassis,
+        );
+        assert_eq!(problems.len(), 1, "{problems:?}");
+        assert_eq!(problems[0].key, "controller.levelling.reserve_m");
+        let m = &problems[0].message;
+        assert!(
+            m.starts_with("0.2 m") && m.contains("rear 0.150 m") && m.contains("bogie 0.051 m"),
+            "{m}"
+        );
+        // Switched off, the reserve is never used; the shipped reserve leaves room.
+        for levelling in [
+            "{ enabled = false, reserve_m = 0.2 }",
+            "{ reserve_m = 0.03 }",
+        ] {
+            let text = format!("{{ type = \"anti_rollover\", levelling = {levelling} }}");
+            let (problems, _) = controller_fit(&scenario(&text), &chassis);
+            assert!(problems.is_empty(), "{levelling}: {problems:?}");
+        }
+    }
+
+    #[test]
+    fn the_levelling_room_is_where_a_pairs_cylinder_meets_its_stroke_end() {
+        let chassis = Chassis::default_asset().unwrap();
+        for (kind, room) in levelling_room_m(&chassis, Side::Left) {
+            let (lo, hi) = chassis.mechanism(kind).stroke_limits();
+            assert!(room > 0.0 && room < hi - lo, "{kind:?}: {room}");
+        }
     }
 
     #[test]

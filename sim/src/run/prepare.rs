@@ -15,7 +15,7 @@
 use super::{NoObserver, RunError, RunObserver};
 use crate::metrics::Summary;
 use crate::record::RunFolder;
-use crate::scenario::{Limits, Problem, Scenario, ScenarioError};
+use crate::scenario::{DEFAULT_SCENARIO_SOURCE, Limits, Problem, Scenario, ScenarioError};
 use chassis_model::{Chassis, ChassisError};
 use controllers::{Controller, ControllerError};
 use std::path::{Path, PathBuf};
@@ -32,12 +32,14 @@ pub enum PrepareError {
         #[source]
         source: ChassisError,
     },
-    /// The scenario asks for more than the chassis can do.
+    /// The scenario asks for more than the chassis can do; `scenario` names the scenario file
+    /// (or the embedded default).
     #[error(
-        "the scenario does not fit the chassis {chassis}:\n{}",
+        "{scenario}: the scenario does not fit the chassis {chassis}:\n{}",
         chassis_model::error::bullet_list(problems)
     )]
     DoesNotFit {
+        scenario: String,
         chassis: String,
         problems: Vec<Problem>,
     },
@@ -77,21 +79,20 @@ impl Prepared {
     /// controller's files are looked up), `None` for the embedded default.
     pub fn new(scenario: Scenario, file: Option<&Path>) -> Result<Self, PrepareError> {
         let chassis = load_chassis(scenario.chassis.as_deref())?;
+        let does_not_fit = |problems: Vec<Problem>| PrepareError::DoesNotFit {
+            scenario: file.map_or(DEFAULT_SCENARIO_SOURCE.into(), |f| f.display().to_string()),
+            chassis: chassis.source().to_owned(),
+            problems,
+        };
         let (lo, hi) = chassis.waist_axes()[0].range_deg();
         scenario
             .validate_with(&Limits {
                 articulation_limit_deg: hi.min(-lo),
             })
-            .map_err(|problems| PrepareError::DoesNotFit {
-                chassis: chassis.source().to_owned(),
-                problems,
-            })?;
+            .map_err(does_not_fit)?;
         let (problems, warnings) = super::fit::controller_fit(&scenario, &chassis);
         if !problems.is_empty() {
-            return Err(PrepareError::DoesNotFit {
-                chassis: chassis.source().to_owned(),
-                problems,
-            });
+            return Err(does_not_fit(problems));
         }
         let base = file.and_then(Path::parent).unwrap_or(Path::new("."));
         let controller =

@@ -172,7 +172,9 @@ fn problem(file: &Path, e: &PrepareError) -> String {
     match e {
         PrepareError::Scenario(e) => e.to_string(),
         PrepareError::Chassis { source, .. } => format!("{file}: the chassis: {source}"),
-        PrepareError::DoesNotFit { chassis, problems } => {
+        PrepareError::DoesNotFit {
+            chassis, problems, ..
+        } => {
             let list: Vec<String> = problems.iter().map(|p| format!("{file}: {p}")).collect();
             format!("does not fit the chassis {chassis}: {}", list.join("; "))
         }

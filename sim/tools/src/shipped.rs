@@ -63,6 +63,28 @@ pub fn sweep_names() -> Vec<&'static str> {
         .collect()
 }
 
+/// The shipped rule bases, as their paths from the repository root: `assets/fuzzy/x.toml`.
+pub fn rule_base_names() -> Vec<&'static str> {
+    files()
+        .iter()
+        .map(|(path, _)| *path)
+        .filter(|p| p.starts_with("assets/fuzzy/") && (p.ends_with(".toml") || p.ends_with(".fis")))
+        .collect()
+}
+
+/// [`resolve`] for a rule base: a name neither here nor shipped is answered with the shipped
+/// rule bases rather than the scenarios.
+pub fn resolve_rule_base(path: &Path) -> Result<PathBuf, ShippedError> {
+    resolve(path).map_err(|e| match e {
+        ShippedError::Unknown { name, cwd, .. } => ShippedError::Unknown {
+            name,
+            cwd,
+            list: rule_base_names().join(", "),
+        },
+        other => other,
+    })
+}
+
 /// The folder the shipped tree is written to (written when missing or changed): it holds
 /// `scenarios/` and `assets/` as in the repository.
 pub fn root() -> Result<PathBuf, ShippedError> {

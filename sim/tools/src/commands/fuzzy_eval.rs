@@ -17,7 +17,7 @@ pub struct Args {
 }
 
 pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
-    let fis = Fis::load(sim_tools::shipped::resolve(&args.file)?)?;
+    let fis = Fis::load(sim_tools::shipped::resolve_rule_base(&args.file)?)?;
     let inputs = args
         .input
         .split(',')
