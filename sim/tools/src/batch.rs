@@ -175,7 +175,9 @@ fn problem(file: &Path, e: &PrepareError) -> String {
         PrepareError::Chassis { source, .. } => {
             format!("{file}: the chassis: {}", ErrorChain(source))
         }
-        PrepareError::DoesNotFit { chassis, problems } => {
+        PrepareError::DoesNotFit {
+            chassis, problems, ..
+        } => {
             let list: Vec<String> = problems.iter().map(|p| format!("{file}: {p}")).collect();
             format!("does not fit the chassis {chassis}: {}", list.join("; "))
         }
