@@ -7,20 +7,26 @@
 #   cargo build --release --bin chassis-sim
 #   docs/compare-results.sh /path/to/chassis-sim-before target/release/chassis-sim [OUT]
 #
-# OUT (default: a new temporary folder) receives both binaries' outputs. It takes as long as a
+# OUT (default: a new temporary folder) receives both binaries' outputs. BEFORE_TREE (an
+# environment variable; default this checkout) is the checkout the first binary runs in: its
+# own revision's, where the input formats changed between the two (a new key in the chassis
+# files, say, which the older binary refuses). It takes as long as a
 # check of the library, a run of each scenario without expectations, the paper sweep (189 cases)
 # and the paper report, twice: about a quarter of an hour on two busy cores.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 if [ $# -lt 2 ]; then
-  sed -n '2,11p' "$0"
+  sed -n '2,14p' "$0"
   exit 2
 fi
 before=$(realpath "$1")
 after=$(realpath "$2")
 out=${3:-$(mktemp -d -t chassis-compare-XXXXXX)}
 mkdir -p "$out"
+out=$(realpath "$out")
+here=$(pwd)
+before_tree=$(realpath "${BEFORE_TREE:-$here}")
 echo "outputs in $out"
 
 # Each scenario's result hash, one `file hash` line each, sorted by file.
@@ -58,11 +64,16 @@ for side in before after; do
   bin=${!side}
   dir="$out/$side"
   mkdir -p "$dir"
-  echo "== $side: $bin"
-  hashes "$bin" "$dir"
-  "$bin" sweep scenarios/sweeps/paper_speed_articulation.sweep.toml --out "$dir/sweep" -q \
-    >"$dir/sweep.log" 2>&1
-  "$bin" report paper --out "$dir/paper" >"$dir/report.log" 2>&1
+  tree=$here
+  [ "$side" = before ] && tree=$before_tree
+  echo "== $side: $bin (in $tree)"
+  (
+    cd "$tree"
+    hashes "$bin" "$dir"
+    "$bin" sweep scenarios/sweeps/paper_speed_articulation.sweep.toml --out "$dir/sweep" -q \
+      >"$dir/sweep.log" 2>&1
+    "$bin" report paper --out "$dir/paper" >"$dir/report.log" 2>&1
+  )
 done
 
 echo "== result hashes of $(wc -l <"$out/after/all_hashes.txt") scenarios"

@@ -7,7 +7,7 @@ use std::path::PathBuf;
 /// place in it (a TOML key path, or a `.fis` section, key and line).
 #[derive(Debug, thiserror::Error)]
 pub enum FisError {
-    #[error("{}: cannot read the rule base: {source}", file.display())]
+    #[error("{}: cannot read the rule base", file.display())]
     Read {
         file: PathBuf,
         #[source]
