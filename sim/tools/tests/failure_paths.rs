@@ -92,9 +92,14 @@ fn a_killed_run_leaves_the_previous_results_or_the_new_ones_never_a_mix() {
             .stderr(Stdio::null())
             .spawn()
             .expect("spawns");
-        std::thread::sleep(wall.mul_f64(share));
-        let _ = child.kill(); // it may have finished already
-        let _ = child.wait();
+        if share > 1.0 {
+            // After the end: waited for, not timed, so a loaded machine cannot make it a kill.
+            let _ = child.wait();
+        } else {
+            std::thread::sleep(wall.mul_f64(share));
+            let _ = child.kill(); // it may have finished already
+            let _ = child.wait();
+        }
         let now = set_of(&out);
         assert!(
             now == old || now == new,
