@@ -58,6 +58,12 @@ impl ChassisError {
     }
 }
 
+/// Problems on one line, `; `-separated, for error messages that stay on one line.
+pub fn inline_list(problems: &[Problem]) -> String {
+    let lines: Vec<String> = problems.iter().map(ToString::to_string).collect();
+    lines.join("; ")
+}
+
 /// Problems as an indented bullet list, one per line, for error messages.
 pub fn bullet_list(problems: &[Problem]) -> String {
     problems

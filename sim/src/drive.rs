@@ -69,11 +69,11 @@ pub struct DriveSpec {
 /// from rest, a wheel may turn before the machine moves.
 const ANTI_SPIN_MIN_SPEED_M_S: f64 = 0.2;
 
-/// Problems found by [`DriveSpec::validate`].
+/// Problems found by [`DriveSpec::validate`], each at its field's name.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("invalid drive: {}", .problems.join("; "))]
+#[error("invalid drive: {}", chassis_model::error::inline_list(.problems))]
 pub struct DriveSpecError {
-    pub problems: Vec<String>,
+    pub problems: Vec<chassis_model::Problem>,
 }
 
 impl DriveSpec {
@@ -116,9 +116,11 @@ impl DriveSpec {
         self.motor_displacement_m3_rad * self.relief_pressure_pa
     }
 
+    /// Every problem with the spec, each at its field's name (the one way specs are checked:
+    /// [`chassis_model::Checks`]).
     pub fn validate(&self) -> Result<(), DriveSpecError> {
-        let mut problems = Vec::new();
-        for (name, v) in [
+        let mut c = chassis_model::Checks::new();
+        for (key, v) in [
             ("wheel_radius_m", self.wheel_radius_m),
             ("motor_displacement_m3_rad", self.motor_displacement_m3_rad),
             ("relief_pressure_pa", self.relief_pressure_pa),
@@ -126,25 +128,18 @@ impl DriveSpec {
             ("bulk_modulus_pa", self.bulk_modulus_pa),
             ("max_pump_flow_m3_s", self.max_pump_flow_m3_s),
         ] {
-            if !(v.is_finite() && v > 0.0) {
-                problems.push(format!("{name} must be a positive number, got {v}"));
-            }
+            c.positive(key, v);
         }
-        for (name, v) in [
+        for (key, v) in [
             ("leakage_m3_s_pa", self.leakage_m3_s_pa),
             ("speed_gain", self.speed_gain),
             ("speed_integral_per_s", self.speed_integral_per_s),
             ("anti_spin_slip", self.anti_spin_slip),
         ] {
-            if !(v.is_finite() && v >= 0.0) {
-                problems.push(format!("{name} must be >= 0, got {v}"));
-            }
+            c.non_negative(key, v);
         }
-        if problems.is_empty() {
-            Ok(())
-        } else {
-            Err(DriveSpecError { problems })
-        }
+        c.into_result()
+            .map_err(|problems| DriveSpecError { problems })
     }
 }
 

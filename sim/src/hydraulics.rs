@@ -89,14 +89,9 @@ pub struct CylinderSpec {
 
 /// Problems found by [`CylinderSpec::validate`], each at its field's name.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("invalid cylinder spec: {}", problem_list(.problems))]
+#[error("invalid cylinder spec: {}", chassis_model::error::inline_list(.problems))]
 pub struct CylinderSpecError {
     pub problems: Vec<chassis_model::Problem>,
-}
-
-fn problem_list(problems: &[chassis_model::Problem]) -> String {
-    let lines: Vec<String> = problems.iter().map(ToString::to_string).collect();
-    lines.join("; ")
 }
 
 impl CylinderSpec {

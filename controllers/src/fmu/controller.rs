@@ -41,12 +41,12 @@ impl FmuController {
             Ok(_) => {}
         }
         // Checked before the FMI crate unpacks it: a refused archive is never unpacked.
-        archive::check(&fmu)?;
+        let xml = archive::check(&fmu)?;
         let version = fmi::import::peek_descr_path(&fmu)
             .map_err(|e| archive_error(&fmu, e))?
             .fmi_version;
         let (plan, open) = match version.split('.').next() {
-            Some("2") => fmi2::prepare(&fmu, config)?,
+            Some("2") => fmi2::prepare(&fmu, config, &xml)?,
             Some("3") => fmi3::prepare(&fmu, config)?,
             _ => return Err(FmuError::Version { fmu, version }),
         };
@@ -190,15 +190,6 @@ pub(super) fn check_co_simulation<I: fmi::traits::FmiImport>(
     } else {
         Err(missing(binary.display().to_string()))
     }
-}
-
-/// The unpacked `modelDescription.xml`, for what the FMI crate's schema does not keep.
-pub(super) fn model_description_text<I: fmi::traits::FmiImport>(
-    import: &I,
-    fmu: &Path,
-) -> Result<String, FmuError> {
-    let path = import.archive_path().join("modelDescription.xml");
-    std::fs::read_to_string(path).map_err(|e| archive_error(fmu, e.into()))
 }
 
 /// An error of the FMI crate while unpacking the FMU or reading its model description (the

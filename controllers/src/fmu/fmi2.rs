@@ -11,8 +11,10 @@ use fmi::traits::FmiImport;
 use std::path::Path;
 
 /// Unpacks the FMU, checks it can be a controller and the mapping against its variables, and
-/// returns the resolved mapping and how to open an initialised instance.
-pub(crate) fn prepare(fmu: &Path, config: &FmuConfig) -> Result<(Plan, Open), FmuError> {
+/// returns the resolved mapping and how to open an initialised instance. `xml` is the model
+/// description's text as the archive holds it ([`super::archive::check`]), for the units the FMI
+/// crate's schema does not keep.
+pub(crate) fn prepare(fmu: &Path, config: &FmuConfig, xml: &str) -> Result<(Plan, Open), FmuError> {
     let import: Fmi2Import = fmi::import::from_path(fmu).map_err(|e| archive_error(fmu, e))?;
     let md = import.model_description();
     let id = md
@@ -20,8 +22,7 @@ pub(crate) fn prepare(fmu: &Path, config: &FmuConfig) -> Result<(Plan, Open), Fm
         .as_ref()
         .map(|cs| cs.model_identifier.as_str());
     super::check_co_simulation(&import, fmu, id)?;
-    let xml = super::model_description_text(&import, fmu)?;
-    let plan = model::from_fmi2(md, &xml).plan(config, fmu)?;
+    let plan = model::from_fmi2(md, xml).plan(config, fmu)?;
     let parameters = plan.parameters.clone();
     let open = open_with(fmu, "fmi2Instantiate", move || {
         let instance = import

@@ -54,4 +54,4 @@ pub use signal::{Signal, Unit};
 #[cfg(feature = "fmu")]
 pub use controller::FmuController;
 #[cfg(feature = "fmu")]
-use controller::{archive_error, check_co_simulation, model_description_text};
+use controller::{archive_error, check_co_simulation};

@@ -1,27 +1,10 @@
 //! The `chassis-sim` command line as a user meets it: commands that work with no arguments on a
 //! fresh checkout, and bad input that fails with exit code 2 and a message naming the mistake.
 
+mod common;
+
+use common::{chassis_sim, repo, stderr, stdout};
 use std::process::{Command, Output};
-
-fn chassis_sim(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_chassis-sim"))
-        .args(args)
-        .current_dir(std::env::temp_dir())
-        .output()
-        .expect("the binary runs")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn repo(path: &str) -> String {
-    format!("{}/../../{path}", env!("CARGO_MANIFEST_DIR"))
-}
 
 #[test]
 fn kinematics_with_no_arguments_reports_the_nominal_pose() {

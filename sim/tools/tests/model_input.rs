@@ -2,23 +2,10 @@
 //! reserve no stroke can keep, a loop gain that diverges, an unknown rule base. Each exits with
 //! code 2 and a message naming the file, the key and the problem.
 
-use std::process::{Command, Output};
+mod common;
 
-fn chassis_sim(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_chassis-sim"))
-        .args(args)
-        .current_dir(std::env::temp_dir())
-        .output()
-        .expect("the binary runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn repo(path: &str) -> String {
-    format!("{}/../../{path}", env!("CARGO_MANIFEST_DIR"))
-}
+use common::{chassis_sim, repo, stderr};
+use std::process::Output;
 
 /// The anti-rollover structure on the paper's 30° slope, with `set` on top, run into a scratch
 /// folder named `out`.

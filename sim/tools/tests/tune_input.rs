@@ -2,24 +2,11 @@
 //! hand with one mistake each: every one is refused with exit code 2, naming the file, the line
 //! and column where there is one, the column's name and the problem, and nothing is written.
 
+mod common;
+
+use common::{chassis_sim, stderr, stdout};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn chassis_sim(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_chassis-sim"))
-        .args(args)
-        .current_dir(std::env::temp_dir())
-        .output()
-        .expect("the binary runs")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+use std::process::Output;
 
 const HEADER: &str = "case,controller.kp,manoeuvre.speed_m_s,status,rollover,min_index_polygon,\
                       speed_given_up_m_s,result_hash,error";

@@ -101,14 +101,7 @@ pub(crate) fn contour(
 mod tests {
     use super::*;
 
-    const U: Outcome = Outcome::Upright {
-        least: Some(0.1),
-        share: 0.0,
-    };
-    const R: Outcome = Outcome::RolledOver {
-        time_s: 12.0,
-        share: 1.0,
-    };
+    use crate::sweep::map::outcome::samples::{R, U};
 
     #[test]
     fn the_boundary_is_every_side_a_rolled_over_cell_shares_with_an_upright_one() {

@@ -109,6 +109,22 @@ pub(super) fn outcomes(
         .collect()
 }
 
+/// An upright cell (least index 0.1, no sample rolled over) and a rolled-over one (every sample,
+/// at 12 s), for the map's tests.
+#[cfg(test)]
+pub(super) mod samples {
+    use super::Outcome;
+
+    pub const U: Outcome = Outcome::Upright {
+        least: Some(0.1),
+        share: 0.0,
+    };
+    pub const R: Outcome = Outcome::RolledOver {
+        time_s: 12.0,
+        share: 1.0,
+    };
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

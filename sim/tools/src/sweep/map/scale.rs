@@ -80,14 +80,7 @@ impl Scale {
 mod tests {
     use super::*;
 
-    const U: Outcome = Outcome::Upright {
-        least: Some(0.1),
-        share: 0.0,
-    };
-    const R: Outcome = Outcome::RolledOver {
-        time_s: 12.0,
-        share: 1.0,
-    };
+    use crate::sweep::map::outcome::samples::{R, U};
 
     #[test]
     fn rolled_over_cells_are_red_darker_the_sooner_upright_ones_blue_darker_the_safer() {
