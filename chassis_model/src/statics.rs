@@ -7,7 +7,8 @@
 //! loads and the load it hangs on the front group at W; the front group stands on its bogies'
 //! forward and rear tyres and carries that load at W, so the moments about W give the split
 //! between them. Where the front group's resultant lies behind the bogies' hinges, the forward
-//! tyres carry less than the rear ones.
+//! tyres carry less than the rear ones (`forest_6wl_uneven.toml`: 678 N against 2 684 N); the
+//! shipped chassis has its frames' CMs placed so that every tyre carries m·g/6.
 //!
 //! A machine parked on its brakes is statically indeterminate instead: friction can hold any
 //! split the tyres' springs leave it with (the even one of its assembly, for one).
@@ -96,17 +97,23 @@ pub fn free_rolling_loads(chassis: &Chassis, pose: &Pose) -> [f64; 6] {
 mod tests {
     use super::*;
 
-    /// The front group's resultant (its own weight and the rear group's share at W) lies
-    /// behind the bogies' hinges on the shipped chassis, so each bogie's forward tyre carries
-    /// about a quarter of its rear one's load; the moments balance.
+    /// The paper's "the body weight and load weight are evenly distributed to each
+    /// wheel-leg": the shipped chassis puts m·g/6 on every tyre rolling freely at its nominal
+    /// pose (the issue's bound is 5 %; the frames' CMs were placed for it, to the millimetre);
+    /// the moments balance.
     #[test]
-    fn the_shipped_bogies_forward_tyres_carry_a_quarter_of_their_rear_ones() {
+    fn the_shipped_chassis_rolling_freely_puts_an_even_share_on_every_tyre() {
         let chassis = Chassis::default_asset().expect("shipped chassis");
         let pose = Pose::nominal(&chassis);
         let loads = free_rolling_loads(&chassis, &pose);
-        let [fore, _, aft, _, rear, _] = loads;
-        assert!((0.2..0.35).contains(&(fore / aft)), "{loads:?}");
-        assert!(rear > fore && aft > rear, "{loads:?}");
+        let even = chassis.total_mass() * crate::GRAVITY_M_S2 / 6.0;
+        for (tyre, load) in Tyre::ALL.iter().zip(loads) {
+            assert!(
+                (load / even - 1.0).abs() < 0.05,
+                "tyre {}: {load:.1} N against {even:.1} N ({loads:?})",
+                tyre.number
+            );
+        }
         // Moments of the whole machine about W balance its weight's.
         let config = Kinematics::new(&chassis).configuration(&pose);
         let moment: f64 = Tyre::ALL

@@ -127,6 +127,13 @@ fn at_a_constant_speed_the_wheel_loads_are_constant_and_the_free_rolling_statics
             "{}: {mean:.1} N rolling against {statics:.1} N of free-rolling statics",
             t.name()
         );
+        // The paper's machine: "the body weight and load weight are evenly distributed to
+        // each wheel-leg".
+        assert!(
+            (mean - weight_share).abs() < 0.05 * weight_share,
+            "{}: {mean:.1} N rolling against an even share of {weight_share:.1} N",
+            t.name()
+        );
     }
 }
 

@@ -404,6 +404,7 @@ proptest! {
 const CHASSIS: &[&str] = &[
     "assets/chassis/forest_6wl.toml",
     "assets/chassis/forest_6wl_rigid_waist.toml",
+    "assets/chassis/forest_6wl_uneven.toml",
 ];
 
 const CHASSIS_LINES: &[&str] = &[

@@ -66,3 +66,20 @@ fn the_rigid_waist_variant_differs_from_the_shipped_chassis_only_where_it_says()
     expected.wheel.friction = 1.2;
     assert_eq!(variant.description(), &expected);
 }
+
+/// The uneven machine kept for comparison is the shipped one with the mass layout it had before
+/// the paper's even loads: the two frames' CMs and nothing else.
+#[test]
+fn the_uneven_variant_differs_from_the_shipped_chassis_only_in_the_frames_cms() {
+    use chassis_model::Chassis;
+    let variant =
+        Chassis::load(&repo("assets/chassis/forest_6wl_uneven.toml")).expect("the variant loads");
+    let mut expected = Chassis::default_asset()
+        .expect("chassis")
+        .description()
+        .clone();
+    expected.name = "forest_6wl_uneven".into();
+    expected.rear_frame.inertial.cm_m = [-0.55, 0.0, 0.05];
+    expected.front_frame.inertial.cm_m = [0.60, 0.0, 0.10];
+    assert_eq!(variant.description(), &expected);
+}

@@ -1,6 +1,7 @@
 //! `chassis-sim kinematics`: the product-of-exponentials model at one pose and the machine
 //! standing there (`chassis_model::standing`), on level ground or a side slope, as a table or
-//! as JSON.
+//! as JSON, with each tyre's load on level ground: rolling freely (`chassis_model::statics`) and
+//! parked on the brakes (the physics, at the nominal pose).
 
 use anyhow::{Context, bail};
 use chassis_model::standing::{self, Standing};
@@ -159,13 +160,116 @@ pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
             tyres.join(", ")
         );
     }
+    let loads = Loads {
+        free_rolling_n: chassis_model::statics::free_rolling_loads(&chassis, &pose),
+        parked_n: parked_loads_n(&chassis)?,
+        even_n: chassis.total_mass() * chassis_model::GRAVITY_M_S2 / 6.0,
+    };
     if args.json {
-        let json = pose_json(&chassis, &pose, &slope, standing);
+        let mut json = pose_json(&chassis, &pose, &slope, standing);
+        json["level_ground_loads"] = loads.json();
         outln!("{}", serde_json::to_string_pretty(&json)?);
     } else {
         out!("{}", pose_table(&chassis, &pose, &slope, &standing));
+        out!("{}", loads.table());
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Each tyre's vertical load on level ground, N, in tyre order.
+struct Loads {
+    /// Rolling freely at the pose asked for: the statics of the two groups joined at the waist.
+    free_rolling_n: [f64; 6],
+    /// Parked on the brakes at the nominal pose, from the physics.
+    parked_n: [f64; 6],
+    /// An even share, m·g/6.
+    even_n: f64,
+}
+
+/// How long the parked machine stands before its loads are read, and over how long the last
+/// part of that they are averaged, s.
+const PARKED_S: f64 = 4.0;
+const PARKED_MEAN_S: f64 = 1.0;
+
+impl Loads {
+    fn table(&self) -> String {
+        use std::fmt::Write as _;
+        let mut t = format!(
+            "\ntyre loads on level ground (an even share m·g/6 = {:.0} N): rolling freely at this \
+             pose (statics), parked on the brakes at the nominal pose (the physics, the mean of \
+             the last {PARKED_MEAN_S} s of {PARKED_S} s)\n{:>4}  {:>17}  {:>7}  {:>10}  {:>7}\n",
+            self.even_n, "tyre", "free rolling (N)", "share", "parked (N)", "share"
+        );
+        for tyre in Tyre::ALL {
+            let i = tyre.index();
+            let _ = writeln!(
+                t,
+                "{:>4}  {:>17.0}  {:>7.3}  {:>10.0}  {:>7.3}",
+                tyre.number,
+                self.free_rolling_n[i],
+                self.free_rolling_n[i] / self.even_n,
+                self.parked_n[i],
+                self.parked_n[i] / self.even_n
+            );
+        }
+        t
+    }
+
+    fn json(&self) -> serde_json::Value {
+        json!({
+            "even_share_n": round(self.even_n),
+            "free_rolling_n": self.free_rolling_n.map(round),
+            "parked_n": self.parked_n.map(round),
+            "parked": format!("the physics at the nominal pose on the brakes, the mean of the last {PARKED_MEAN_S} s of {PARKED_S} s"),
+        })
+    }
+}
+
+/// The tyres' loads of the machine parked on its brakes on level ground, from a short run of
+/// the physics in a scratch folder (removed afterwards).
+fn parked_loads_n(chassis: &Chassis) -> anyhow::Result<[f64; 6]> {
+    struct Mean {
+        from_s: f64,
+        sum_n: [f64; 6],
+        count: usize,
+    }
+    impl sim::run::RunObserver for Mean {
+        fn on_start(&mut self, _: &sim::run::RunStart<'_>) -> Result<(), sim::run::ObserverError> {
+            Ok(())
+        }
+        fn on_log_tick(&mut self, tick: &sim::run::LogTick<'_>) -> Result<(), sim::run::ObserverError> {
+            if tick.time_s > self.from_s {
+                for (sum, tyre) in self.sum_n.iter_mut().zip(&tick.sample.tyres) {
+                    *sum += tyre.load_n;
+                }
+                self.count += 1;
+            }
+            Ok(())
+        }
+        fn on_finish(&mut self, _: &sim::metrics::Summary) -> Result<(), sim::run::ObserverError> {
+            Ok(())
+        }
+    }
+    let text = format!(
+        "name = \"parked on level ground\"\n[terrain]\ntype = \"plane\"\nslope_deg = 0.0\n\
+         [manoeuvre]\ntype = \"park\"\nduration_s = {PARKED_S}\nbrakes = true\n"
+    );
+    let here = std::path::Path::new(".");
+    let scenario = sim::scenario::Scenario::from_str_with_base(&text, "parked", here, &[])?;
+    let controller = scenario.controller.build(here)?;
+    let dir = std::env::temp_dir().join(format!("chassis-sim-parked-{}", std::process::id()));
+    std::fs::create_dir_all(&dir)
+        .with_context(|| format!("creating the scratch folder {}", dir.display()))?;
+    let mut mean = Mean {
+        from_s: PARKED_S - PARKED_MEAN_S,
+        sum_n: [0.0; 6],
+        count: 0,
+    };
+    let ran = sim::run::run_observed(&scenario, chassis, controller, &dir, &mut mean);
+    let _ = std::fs::remove_dir_all(&dir);
+    ran.context("the parked machine's physics")?;
+    anyhow::ensure!(mean.count > 0, "the parked run logged no step");
+    Ok(mean.sum_n.map(|s| s / mean.count as f64))
 }
 
 /// The analysis as tables, in the units of the JSON (m, kg, degrees).
