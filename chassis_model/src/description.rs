@@ -252,6 +252,17 @@ pub struct Drive {
     /// Slip allowance of each motor's anti-spin valve (0.3: throttled 30 % above the machine's
     /// speed).
     pub anti_spin_slip: f64,
+    /// The service brakes (the wheel motors' multi-disc brakes, `wheel.brake_torque_n_m`): the
+    /// time constant with which their torque follows what is asked of them, s.
+    pub brake_response_s: f64,
+    /// Driving, the brakes join the drive once the machine runs this much faster than its
+    /// target, m/s, with their whole torque this much faster (linear between).
+    pub brake_overspeed_start_m_s: f64,
+    pub brake_overspeed_full_m_s: f64,
+    /// Hill-hold: commanded forward, a machine slower than this with the drive at its relief,
+    /// or rolling back faster than this, is stopped and held on its brakes until the drive
+    /// carries what they hold, m/s.
+    pub hill_hold_speed_m_s: f64,
 }
 
 /// The assembly pose: the swing angles at which the machine is built and parked.

@@ -235,6 +235,42 @@ impl Chassis {
         Self::from_toml(&text, &path.display().to_string())
     }
 
+    /// Read a chassis file (the shipped one with `None`) with `set` laid over it: each of its
+    /// keys replaces the file's at the same path (tables merged key by key), so a scenario
+    /// can vary one value of a machine without a copy of its file. An empty `set` is the file
+    /// as it is. Errors name the file, said to carry the scenario's `chassis_set`.
+    pub fn load_with(path: Option<&Path>, set: &toml::Table) -> Result<Self, ChassisError> {
+        let (text, name) = match path {
+            Some(p) => (
+                std::fs::read_to_string(p).map_err(|source| ChassisError::Read {
+                    file: p.to_path_buf(),
+                    source,
+                })?,
+                p.display().to_string(),
+            ),
+            None => (DEFAULT_CHASSIS_TOML.to_owned(), DEFAULT_CHASSIS_NAME.to_owned()),
+        };
+        if set.is_empty() {
+            return Self::from_toml(&text, &name);
+        }
+        let source = format!("{name} with the scenario's chassis_set");
+        let mut table: toml::Table = toml::from_str(&text).map_err(|e| ChassisError::Parse {
+            file: name.clone(),
+            key: "(syntax)".to_string(),
+            message: toml_message(e, &text),
+        })?;
+        merge(&mut table, set);
+        let desc: ChassisDescription =
+            serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
+                ChassisError::Parse {
+                    file: source.clone(),
+                    key: format!("chassis_set.{}", e.path()),
+                    message: e.into_inner().message().to_string(),
+                }
+            })?;
+        Self::from_description(desc, &source)
+    }
+
     /// Parse and validate a description; `source` names it in errors.
     pub fn from_toml(text: &str, source: &str) -> Result<Self, ChassisError> {
         let desc = parse(text, source)?;
@@ -309,6 +345,18 @@ impl Chassis {
     pub fn waist_axes(&self) -> [&WaistAxis; 3] {
         let w = &self.desc.waist;
         [&w.yaw, &w.pitch, &w.roll]
+    }
+}
+
+/// `set` laid over `base`: tables merged key by key, any other value replaced.
+fn merge(base: &mut toml::Table, set: &toml::Table) {
+    for (key, value) in set {
+        match (base.get_mut(key), value) {
+            (Some(toml::Value::Table(inner)), toml::Value::Table(over)) => merge(inner, over),
+            _ => {
+                base.insert(key.clone(), value.clone());
+            }
+        }
     }
 }
 

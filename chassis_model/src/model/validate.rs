@@ -266,6 +266,18 @@ fn drive(c: &mut Checks, dr: &Drive) {
     c.non_negative("drive.speed_gain", dr.speed_gain);
     c.non_negative("drive.speed_integral_per_s", dr.speed_integral_per_s);
     c.non_negative("drive.anti_spin_slip", dr.anti_spin_slip);
+    c.non_negative("drive.brake_response_s", dr.brake_response_s);
+    c.non_negative("drive.brake_overspeed_start_m_s", dr.brake_overspeed_start_m_s);
+    c.positive("drive.hill_hold_speed_m_s", dr.hill_hold_speed_m_s);
+    if dr.brake_overspeed_full_m_s <= dr.brake_overspeed_start_m_s {
+        c.fail(
+            "drive.brake_overspeed_full_m_s",
+            format!(
+                "{} must exceed drive.brake_overspeed_start_m_s = {}",
+                dr.brake_overspeed_full_m_s, dr.brake_overspeed_start_m_s
+            ),
+        );
+    }
 }
 
 /// Every swing of the assembly pose within its leg's range.

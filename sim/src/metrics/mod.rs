@@ -33,7 +33,10 @@ pub use detect::{LiftoffDetector, LiftoffEvent, RolloverCause, RolloverDetector,
 pub use hash::ResultHasher;
 pub use manoeuvre::{ManoeuvreDetector, TILT_RUN_ON_S, Watch, side_load_n};
 pub(crate) use summary::with_numeric_figures;
-pub use summary::{FIGURES, SaturationCount, SaturationCounts, Status, Summary, figure};
+pub use summary::{
+    DriveObservation, FIGURES, STALL_HELD_S, SaturationCount, SaturationCounts, Status, Summary,
+    figure, runaway_margin_m_s, slip_margin_m_s,
+};
 
 use crate::hydraulics::Saturation;
 use chassis_model::stability::{self, EdgeStability};
@@ -89,6 +92,12 @@ pub struct TyreSample {
     pub contact_m: Point3<f64>,
     /// Normal load from the contact impulses over the step, N; 0 in the air.
     pub load_n: f64,
+    /// The wheel centre's speed over the ground along the wheel's heading, m/s.
+    pub ground_speed_m_s: f64,
+    /// Its tread's speed (spin times radius) less that: positive spinning, negative sliding,
+    /// m/s. (Sideways the bogies' forward wheels scrub in every turn, about their rear ones:
+    /// that is the bogie's geometry, not a loss of grip, and is not counted.)
+    pub slip_m_s: f64,
 }
 
 /// A group of bodies (the whole machine, or one frame with everything it carries).

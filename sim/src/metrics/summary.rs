@@ -106,6 +106,29 @@ pub struct Summary {
     /// lag at the turn). `None` for other manoeuvres.
     #[serde(default)]
     pub speed_given_up_m_s: Option<f64>,
+    /// The least forward speed from t = 0 until any rollover, m/s: below zero, the machine ran
+    /// backwards.
+    #[serde(default)]
+    pub min_speed_m_s: Option<f64>,
+    /// The most the speed exceeded its target (the manoeuvre's, after any controller's limit)
+    /// until any rollover, m/s.
+    #[serde(default)]
+    pub max_overspeed_m_s: Option<f64>,
+    /// When, commanded forward, the machine was first stopped and held on its brakes for
+    /// [`STALL_HELD_S`] (hill-hold: the drive at its relief could not move it), s.
+    #[serde(default)]
+    pub stalled_time_s: Option<f64>,
+    /// When the speed first exceeded its target by more than the runaway margin
+    /// ([`runaway_margin_m_s`]), s.
+    #[serde(default)]
+    pub runaway_time_s: Option<f64>,
+    /// The time any loaded wheel spun (its tread faster than its centre over the ground along
+    /// its heading by more than [`slip_margin_m_s`]) or slid (slower by more than it), s, until
+    /// any rollover.
+    #[serde(default)]
+    pub wheel_spin_s: Option<f64>,
+    #[serde(default)]
+    pub wheel_slide_s: Option<f64>,
     pub saturation_counts: SaturationCounts,
     /// Logged steps observed.
     pub steps: u64,
@@ -156,6 +179,12 @@ macro_rules! with_numeric_figures {
             max_cylinder_length_m,
             min_stroke_reserve_m,
             speed_given_up_m_s,
+            min_speed_m_s,
+            max_overspeed_m_s,
+            stalled_time_s,
+            runaway_time_s,
+            wheel_spin_s,
+            wheel_slide_s,
             wheel_unloaded_fraction,
             tilt_liftoff_deg,
             tilt_tip_deg,
@@ -186,6 +215,37 @@ impl Default for Summary {
     fn default() -> Self {
         Self::new()
     }
+}
+
+/// How long a machine commanded forward must have been held on its brakes to count as stalled,
+/// s: shorter holds are hill starts.
+pub const STALL_HELD_S: f64 = 1.0;
+
+/// The runaway margin: a speed more than this over its target `target_m_s` is a runaway, m/s:
+/// 10 % of the target, and never under 0.1 m/s.
+pub fn runaway_margin_m_s(target_m_s: f64) -> f64 {
+    (0.1 * target_m_s.abs()).max(0.1)
+}
+
+/// A loaded wheel spins or slides once its tread speed leaves its centre's speed over the
+/// ground along its heading by more than this, m/s: 10 % of that speed, and never under
+/// 0.1 m/s.
+pub fn slip_margin_m_s(ground_m_s: f64) -> f64 {
+    (0.1 * ground_m_s.abs()).max(0.1)
+}
+
+/// What the drive did over one logged step, for [`Summary::observe_drive`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DriveObservation {
+    pub time_s: f64,
+    pub speed_m_s: f64,
+    /// The speed target (the manoeuvre's after any limit); `None` parked.
+    pub target_m_s: Option<f64>,
+    /// How long the machine has been held on its brakes while commanded forward, s (0: not).
+    pub held_forward_s: f64,
+    /// Per tyre: loaded and spinning, loaded and sliding.
+    pub spinning: [bool; 6],
+    pub sliding: [bool; 6],
 }
 
 /// Keep the first occurrence of the least finite value; true when `value` is the new one.
@@ -253,6 +313,12 @@ impl Summary {
             max_cylinder_length_m: None,
             min_stroke_reserve_m: None,
             speed_given_up_m_s: None,
+            min_speed_m_s: None,
+            max_overspeed_m_s: None,
+            stalled_time_s: None,
+            runaway_time_s: None,
+            wheel_spin_s: None,
+            wheel_slide_s: None,
             saturation_counts: SaturationCounts::default(),
             steps: 0,
             wheel_unloaded_fraction: None,
@@ -388,6 +454,30 @@ impl Summary {
         }
     }
 
+    /// What the drive did over one logged step of `period_s` ending at `time_s`: the speed
+    /// against `target_m_s`, whether the machine is held on its brakes while commanded
+    /// forward (`held_s`: for how long), and each loaded wheel's spin or slide.
+    pub fn observe_drive(&mut self, d: &DriveObservation, period_s: f64) {
+        if self.rollover {
+            return;
+        }
+        track_least(d.speed_m_s, &mut self.min_speed_m_s);
+        if let Some(target) = d.target_m_s {
+            let over = d.speed_m_s - target;
+            track_max(over, &mut self.max_overspeed_m_s);
+            if over > runaway_margin_m_s(target) && self.runaway_time_s.is_none() {
+                self.runaway_time_s = Some(d.time_s);
+            }
+        }
+        if d.held_forward_s >= STALL_HELD_S && self.stalled_time_s.is_none() {
+            self.stalled_time_s = Some(d.time_s - d.held_forward_s);
+        }
+        let spin = d.spinning.iter().any(|&s| s);
+        let slide = d.sliding.iter().any(|&s| s);
+        *self.wheel_spin_s.get_or_insert(0.0) += if spin { period_s } else { 0.0 };
+        *self.wheel_slide_s.get_or_insert(0.0) += if slide { period_s } else { 0.0 };
+    }
+
     /// Every time in the summary rounded to the decimals of the log period `period_s`.
     pub fn round_times(&mut self, period_s: f64) {
         let round = |t: &mut Option<f64>| *t = t.map(|t| round_to_period(t, period_s));
@@ -398,6 +488,10 @@ impl Summary {
             &mut self.min_index_polygon_time_s,
             &mut self.first_liftoff_s,
             &mut self.rollover_time_s,
+            &mut self.stalled_time_s,
+            &mut self.runaway_time_s,
+            &mut self.wheel_spin_s,
+            &mut self.wheel_slide_s,
         ] {
             round(t);
         }

@@ -53,6 +53,8 @@ pub(crate) fn box_sample(slope_rad: f64, accel: Vector3<f64>, load_n: [f64; 6]) 
         tyres: std::array::from_fn(|i| TyreSample {
             contact_m: contacts[i],
             load_n: load_n[i],
+            ground_speed_m_s: 0.0,
+            slip_m_s: 0.0,
         }),
         whole: group(960.0, 0.0),
         front: group(560.0, 0.4),

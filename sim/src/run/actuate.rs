@@ -7,6 +7,7 @@
 use super::world::World;
 use super::{Model, State};
 use crate::scenario::{Manoeuvre, Scenario};
+use crate::drive::{BrakeMode, BrakeSense};
 use crate::vehicle::inputs::{Brake, HingeSpring};
 use crate::vehicle::{ContactModel, convert, inputs, readout};
 use chassis_model::{CylinderId, Tyre};
@@ -93,16 +94,21 @@ fn targets(scenario: &Scenario, world: &World<'_>, t: f64, command: &Command) ->
     }
 }
 
-/// The driver of a drive_turn until the turn: steer back to the contour (world x) when the
-/// rear frame's heading in the slope plane wanders, as a driver on the slope would. Without it
-/// any asymmetry (the cylinders levelling the frames, for one) steers the machine up or down
-/// the slope before the manoeuvre starts.
+/// The driver of a drive_turn until the turn: steer back to the heading the run started on
+/// (the scenario's `heading_deg`; the contour, world x, by default) when the rear frame's
+/// heading in the slope plane wanders, as a driver on the slope would. Without it any
+/// asymmetry (the cylinders levelling the frames, for one) steers the machine up or down the
+/// slope before the manoeuvre starts.
 fn contour_hold_rad(world: &World<'_>) -> f64 {
     let rear = world.pose(chassis_model::BodyId::RearFrame);
     let forward = rear.rotation * Vector3::x();
     let left_in_plane = world.terrain.ground_frame() * Vector3::y();
     let heading = forward.dot(&left_in_plane).atan2(forward.x);
-    (-CONTOUR_GAIN * heading).clamp(-CONTOUR_MAX_RAD, CONTOUR_MAX_RAD)
+    let mut error = heading - world.heading_rad;
+    if error.abs() > std::f64::consts::PI {
+        error -= std::f64::consts::TAU.copysign(error);
+    }
+    (-CONTOUR_GAIN * error).clamp(-CONTOUR_MAX_RAD, CONTOUR_MAX_RAD)
 }
 
 /// Gravity for a table tilted `extra_rad` beyond the terrain's slope, towards its downhill side.
@@ -118,30 +124,68 @@ impl World<'_> {
         self.physics.gravity = convert::vec(&g);
     }
 
-    /// The wheels: the drive's pump set for `target_speed_m_s`, or with `None` at zero flow and
-    /// the brakes on. A braked wheel that still turns is stopped by its brake's friction (and
-    /// its motor pumping against the closed pump); once it has stopped the brake holds it at
-    /// the spin angle where it stopped.
+    /// The wheels: the drive's pump set for `target_speed_m_s` (`None`: at zero flow, parked),
+    /// the service brakes as `sim::drive::service_brakes` asks for them. Parked, a wheel that
+    /// still turns is stopped by its brake's friction (and its motor pumping against the
+    /// closed pump) and, once stopped, held at the spin angle where it stopped; retarding, each
+    /// brake's friction acts against its wheel's spin; holding, every wheel is held at the
+    /// angle where the hold began.
     pub fn drive_wheels(&mut self, model: &ContactModel, target_speed_m_s: Option<f64>, dt: f64) {
         let spins =
             Tyre::ALL.map(|t| readout::wheel_spin_rate_rad_s(&self.physics, &self.vehicle, t));
-        let torques = self
-            .drive
-            .step(target_speed_m_s, self.speed_m_s(), &spins, dt);
+        let speed = self.speed_m_s();
+        let held_torque_n_m = Tyre::ALL
+            .iter()
+            .map(|&t| readout::brake_torque_n_m(&self.physics, &self.vehicle, t))
+            .sum();
+        let order = self.service_brakes.step(
+            &BrakeSense {
+                target_speed_m_s,
+                speed_m_s: speed,
+                drive_at_relief: self.drive.state().at_relief,
+                drive_braking: self.drive.state().pressure_pa < 0.0,
+                held_torque_n_m,
+            },
+            dt,
+        );
+        let held = order.mode == BrakeMode::Holding;
+        self.drive.set_held(held);
+        let forward = target_speed_m_s.is_some_and(|v| v > 0.0);
+        self.held_forward_s = if held && forward {
+            self.held_forward_s + dt
+        } else {
+            0.0
+        };
+        let torques = self.drive.step(target_speed_m_s, speed, &spins, dt);
         inputs::set_wheel_torques(&mut self.physics, &self.vehicle, &torques);
         for t in Tyre::ALL {
             let i = t.index();
             let before = self.brakes[i];
-            self.brakes[i] = match (target_speed_m_s, before) {
-                (Some(_), _) => Brake::Released,
-                (None, Brake::Holding(at)) => Brake::Holding(at),
-                (None, _) if spins[i].abs() < BRAKE_STOPPED_RAD_S => {
+            self.brakes[i] = match (order.mode, before) {
+                (BrakeMode::Released, _) => Brake::Released,
+                (BrakeMode::Retarding, _) => Brake::Stopping,
+                (BrakeMode::Holding, Brake::Holding(at)) if !order.hold_started => {
+                    Brake::Holding(at)
+                }
+                (BrakeMode::Holding, _) => {
                     Brake::Holding(readout::wheel_spin_rad(&self.physics, &self.vehicle, t))
                 }
-                (None, _) => Brake::Stopping,
+                (BrakeMode::Parked, Brake::Holding(at)) => Brake::Holding(at),
+                (BrakeMode::Parked, _) if spins[i].abs() < BRAKE_STOPPED_RAD_S => {
+                    Brake::Holding(readout::wheel_spin_rad(&self.physics, &self.vehicle, t))
+                }
+                (BrakeMode::Parked, _) => Brake::Stopping,
             };
-            if self.brakes[i] != before {
-                inputs::set_brake(&mut self.physics, &self.vehicle, model, t, self.brakes[i]);
+            // The capacity moves with the brakes' lag: set every step they are on.
+            if self.brakes[i] != before || self.brakes[i] != Brake::Released {
+                inputs::set_brake(
+                    &mut self.physics,
+                    &self.vehicle,
+                    model,
+                    t,
+                    self.brakes[i],
+                    order.capacity_n_m,
+                );
             }
         }
     }

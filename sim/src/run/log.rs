@@ -10,13 +10,19 @@ use crate::record::{RecordError, TimeseriesWriter};
 use controllers::Controller;
 use std::path::Path;
 
-/// The time series' columns after the metrics: the targets, the drive's pressure, then the
+/// The time series' columns after the metrics: the targets, the drive's pressure, the service
+/// brakes (what they are asked for: 0 released, 1 retarding, 2 holding, 3 parked; the torque
+/// they have reached as a fraction of theirs), how many loaded wheels spin and slide, then the
 /// controller's signals.
-const TARGET_COLUMNS: [&str; 4] = [
+const TARGET_COLUMNS: [&str; 8] = [
     "target_speed_m_s",
     "target_articulation_deg",
     "table_tilt_deg",
     "drive_pressure_mpa",
+    "brake_mode",
+    "brake_torque_fraction",
+    "wheels_spinning",
+    "wheels_sliding",
 ];
 
 /// Create the time series with the targets' and `controller`'s columns.
@@ -43,13 +49,19 @@ pub(super) fn tick(
     let time_s = t + model.clock.dt;
     let sample = sense::take(&state.world, time_s);
     let outcome = state.metrics.step(&model.metrics, &sample);
-    observe_actuators(model, state, &sample, time_s);
+    let drive = observe_actuators(model, state, &sample, time_s);
     let targets = state.targets;
+    let count = |flags: &[bool; 6]| flags.iter().filter(|&&f| f).count() as f64;
+    let brakes = &state.world.service_brakes;
     let mut extra = vec![
         targets.speed_m_s,
         targets.articulation_rad.to_degrees(),
         targets.tilt_rad.to_degrees(),
         state.world.drive.state().pressure_pa * 1e-6,
+        brake_mode_code(brakes.mode()),
+        brakes.applied_fraction(),
+        count(&drive.spinning),
+        count(&drive.sliding),
     ];
     extra.extend(state.controller.signal_values());
     state.log.write(&outcome.metrics, &extra)?;
@@ -79,12 +91,25 @@ pub(super) fn tick(
 }
 
 /// The summary's actuator figures: cylinder lengths and reserve, the speed given up.
+/// The brakes' mode as the time series writes it.
+fn brake_mode_code(mode: crate::drive::BrakeMode) -> f64 {
+    use crate::drive::BrakeMode;
+    match mode {
+        BrakeMode::Released => 0.0,
+        BrakeMode::Retarding => 1.0,
+        BrakeMode::Holding => 2.0,
+        BrakeMode::Parked => 3.0,
+    }
+}
+
+/// The cylinders' and the drive's part of the summary from this logged step; what the drive
+/// did, returned for the time series.
 fn observe_actuators(
     model: &Model<'_>,
     state: &mut State<'_>,
     sample: &crate::metrics::Sample,
     t: f64,
-) {
+) -> crate::metrics::DriveObservation {
     let strokes = state.world.strokes_m();
     let lengths = sample.cylinders.map(|c| c.length_m);
     let turn_start = match &model.scenario.manoeuvre {
@@ -99,6 +124,22 @@ fn observe_actuators(
         .metrics
         .summary_mut()
         .observe_actuators(&lengths, &strokes, steady, shortfall);
+    let threshold = model.scenario.rollover.liftoff_threshold_n;
+    let loaded = |i: usize| sample.tyres[i].load_n > threshold;
+    let margin = |i: usize| crate::metrics::slip_margin_m_s(sample.tyres[i].ground_speed_m_s);
+    let drive = crate::metrics::DriveObservation {
+        time_s: t,
+        speed_m_s: sample.speed_m_s,
+        target_m_s: (!model.scenario.brakes_applied(t)).then_some(state.targets.speed_m_s),
+        held_forward_s: state.world.held_forward_s,
+        spinning: std::array::from_fn(|i| loaded(i) && sample.tyres[i].slip_m_s > margin(i)),
+        sliding: std::array::from_fn(|i| loaded(i) && sample.tyres[i].slip_m_s < -margin(i)),
+    };
+    state
+        .metrics
+        .summary_mut()
+        .observe_drive(&drive, model.scenario.output.log_period_s);
+    drive
 }
 
 /// Column names for controller signals: letters, digits and `_` only.

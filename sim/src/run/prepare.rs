@@ -78,7 +78,11 @@ impl Prepared {
     /// Prepare a loaded scenario; `file` is where it was read from (its folder is where the
     /// controller's files are looked up), `None` for the embedded default.
     pub fn new(scenario: Scenario, file: Option<&Path>) -> Result<Self, PrepareError> {
-        let chassis = load_chassis(scenario.chassis.as_deref())?;
+        let chassis = Chassis::load_with(scenario.chassis.as_deref(), &scenario.chassis_set)
+            .map_err(|source| PrepareError::Chassis {
+                file: scenario.chassis.clone(),
+                source,
+            })?;
         let does_not_fit = |problems: Vec<Problem>| PrepareError::DoesNotFit {
             scenario: file.map_or(DEFAULT_SCENARIO_SOURCE.into(), |f| f.display().to_string()),
             chassis: chassis.source().to_owned(),

@@ -14,10 +14,19 @@ pub fn take(world: &World<'_>, time_s: f64) -> Sample {
     let n = world.terrain.normal();
     let r = world.chassis.wheel_radius();
     let tyres = Tyre::ALL.map(|t| {
-        let centre = world.pose(BodyId::Wheel(t)).translation.vector;
+        let id = BodyId::Wheel(t);
+        let pose = world.pose(id);
+        let centre = pose.translation.vector;
+        let (v, w) = readout::body_velocity(&world.physics, &world.vehicle, id);
+        // The wheel spins: its heading is its axle's, turned into the ground plane.
+        let axle = pose.rotation * Vector3::y();
+        let heading = axle.cross(&n).try_normalize(1e-9).unwrap_or_else(Vector3::x);
+        let along = v.dot(&heading);
         TyreSample {
             contact_m: Point3::from(centre - r * n),
             load_n: readout::wheel_load_n(&world.physics, world.vehicle.wheel_colliders[t.index()]),
+            ground_speed_m_s: along,
+            slip_m_s: w.dot(&axle) * r - along,
         }
     });
     let group = |i: usize| GroupSample {

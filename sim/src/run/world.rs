@@ -4,14 +4,14 @@
 //! steering, cylinders) and `physics` (the engine's step and what is read back after it).
 
 use super::RunError;
-use crate::drive::{DriveSpec, HydrostaticDrive};
+use crate::drive::{DriveSpec, HydrostaticDrive, ServiceBrakeSpec, ServiceBrakes};
 use crate::hydraulics::{Cylinder, CylinderSpec};
 use crate::scenario::Scenario;
 use crate::terrain::{Terrain, insert_ground};
 use crate::vehicle::inputs::Brake;
 use crate::vehicle::{ContactModel, Vehicle, build_vehicle, convert, inputs, readout};
 use chassis_model::{BodyId, Chassis, CylinderId, Kinematics, Pose, Tyre};
-use nalgebra::{Isometry3, Translation3, Vector3};
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use rapier3d::prelude::*;
 
 /// Clearance left under the lowest tyre when the machine is placed, m.
@@ -38,8 +38,15 @@ pub struct World<'a> {
     pub(super) accel_filter_hz: f64,
     /// Each wheel's brake, in tyre order.
     pub(super) brakes: [Brake; 6],
+    /// When the brakes join the drive: parked, retarding, holding (hill-hold) or released.
+    pub service_brakes: ServiceBrakes,
+    /// How long the machine has been held on its brakes while commanded forward, s.
+    pub held_forward_s: f64,
     /// The steering geometry at the assembly pose, for the path curvature the controller sees.
     pub axles: chassis_model::steering::AxleDistances,
+    /// The heading the machine started on, rad, in the slope plane from the contour (world x)
+    /// toward the slope frame's +y: what a drive_turn's driver holds until the turn.
+    pub heading_rad: f64,
 }
 
 impl<'a> World<'a> {
@@ -61,7 +68,8 @@ impl<'a> World<'a> {
 
         let mut pose = Pose::nominal(chassis);
         pose.articulation_rad = scenario.target_articulation_rad(0.0);
-        let world_from_rear = placement(chassis, &terrain, &pose);
+        let heading_rad = terrain.uphill_side().sign() * scenario.heading_deg.to_radians();
+        let world_from_rear = placement(chassis, &terrain, &pose, heading_rad);
         let vehicle = build_vehicle(&mut physics, chassis, &pose, &world_from_rear, model);
         let cylinders = CylinderId::ALL
             .iter()
@@ -80,7 +88,14 @@ impl<'a> World<'a> {
             HydrostaticDrive::new(DriveSpec::from_chassis(chassis)).map_err(RunError::Drive)?;
         // The machine is assembled with its brakes holding, at spin angle zero.
         for t in Tyre::ALL {
-            inputs::set_brake(&mut physics, &vehicle, model, t, Brake::Holding(0.0));
+            inputs::set_brake(
+                &mut physics,
+                &vehicle,
+                model,
+                t,
+                Brake::Holding(0.0),
+                f64::from(model.brake_max_torque_n_m),
+            );
         }
         let groups = groups(&physics, &vehicle);
         let joints = readout::measured_pose(&physics, &vehicle);
@@ -97,7 +112,10 @@ impl<'a> World<'a> {
             cm_accel: [Vector3::zeros(); 3],
             accel_filter_hz: scenario.rollover.accel_filter_hz,
             brakes: [Brake::Holding(0.0); 6],
+            service_brakes: ServiceBrakes::applied(ServiceBrakeSpec::from_chassis(chassis)),
+            held_forward_s: 0.0,
             axles,
+            heading_rad,
         })
     }
 
@@ -162,10 +180,11 @@ pub(super) fn groups(physics: &PhysicsWorld, vehicle: &Vehicle) -> [Group; 3] {
 }
 
 /// Where to put the rear frame so the machine stands on the ground just above it: aligned
-/// with the slope, lifted along the normal until no tyre is below the surface.
-fn placement(chassis: &Chassis, terrain: &Terrain, pose: &Pose) -> Isometry3<f64> {
+/// with the slope, turned about its normal by `heading_rad` from the contour (positive toward
+/// the slope frame's +y), lifted along the normal until no tyre is below the surface.
+fn placement(chassis: &Chassis, terrain: &Terrain, pose: &Pose, heading_rad: f64) -> Isometry3<f64> {
     let config = Kinematics::new(chassis).configuration(pose);
-    let tilt = terrain.ground_frame();
+    let tilt = terrain.ground_frame() * UnitQuaternion::from_axis_angle(&Vector3::z_axis(), heading_rad);
     let normal = terrain.normal();
     let lowest = config
         .wheel_centres

@@ -39,6 +39,12 @@ pub struct DriveTurn {
     /// Acceleration from rest to the cruise speed, m/s².
     #[serde(default = "default_accel")]
     pub accel_m_s2: f64,
+    /// How fast the acceleration itself comes on and goes off, m/s³: the target speed is an
+    /// S-curve, as a driver eases onto the pedal and off it (without it, the step from rest
+    /// to the whole acceleration rocks the machine on its tyres and on the 30° slope unloads
+    /// the uphill front tyre for a moment).
+    #[serde(default = "default_jerk")]
+    pub jerk_m_s3: f64,
     /// Final articulation, degrees, a magnitude: `turn` gives the direction.
     pub articulation_deg: f64,
     /// When the articulation ramp starts, s.
@@ -54,6 +60,30 @@ pub struct DriveTurn {
 
 fn default_accel() -> f64 {
     1.5
+}
+
+fn default_jerk() -> f64 {
+    3.0
+}
+
+/// The speed at `t_s` of an S-curve from rest to `speed`: the acceleration rising at `jerk` to
+/// `accel` (to less, if the speed is reached first), held, and falling at `jerk` to zero as the
+/// speed arrives.
+pub fn s_curve_speed(t_s: f64, speed: f64, accel: f64, jerk: f64) -> f64 {
+    let t = t_s.max(0.0);
+    // The ramp's own time, and the acceleration it reaches.
+    let peak = accel.min((speed * jerk).sqrt());
+    let ramp = peak / jerk;
+    let end = speed / peak + ramp;
+    if t >= end {
+        speed
+    } else if t <= ramp {
+        0.5 * jerk * t * t
+    } else if t >= end - ramp {
+        speed - 0.5 * jerk * (end - t).powi(2)
+    } else {
+        0.5 * peak * ramp + peak * (t - ramp)
+    }
 }
 
 fn default_articulation_rate() -> f64 {
@@ -147,7 +177,7 @@ impl Manoeuvre {
     /// Forward speed target at time `t_s`, m/s (along +x).
     pub fn target_speed_m_s(&self, t_s: f64) -> f64 {
         match self {
-            Self::DriveTurn(m) => (m.accel_m_s2 * t_s.max(0.0)).min(m.speed_m_s),
+            Self::DriveTurn(m) => s_curve_speed(t_s, m.speed_m_s, m.accel_m_s2, m.jerk_m_s3),
             Self::SteadyCircle(m) => {
                 (m.speed_ramp_m_s2 * (t_s - m.settle_s).max(0.0)).min(m.max_speed_m_s)
             }

@@ -73,6 +73,17 @@ pub struct Scenario {
     /// Chassis description file; `None` is the chassis shipped in the binary.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub chassis: Option<PathBuf>,
+    /// The machine's heading as the run starts, degrees, against the slope: 0 along the
+    /// contour (world +x), +90 facing up the fall line, −90 facing down it, ±180 along the
+    /// contour the other way. Every manoeuvre starts from it; a drive_turn's driver holds it
+    /// until the turn.
+    #[serde(default)]
+    pub heading_deg: f64,
+    /// Values laid over the chassis file's (`[chassis_set.drive] relief_pressure_pa = 5.0e6`):
+    /// the same machine with one value changed, without a copy of its file; a sweep's axis can
+    /// name one (`chassis_set.wheel.friction`). Checked as the chassis file is.
+    #[serde(default, skip_serializing_if = "toml::Table::is_empty")]
+    pub chassis_set: toml::Table,
     #[serde(default)]
     pub terrain: TerrainConfig,
     pub manoeuvre: Manoeuvre,

@@ -146,6 +146,7 @@ pub(crate) fn validate(s: &Scenario, limits: &Limits) -> Result<(), Vec<Problem>
     if let Some(path) = &s.chassis {
         c.file("chassis", path);
     }
+    c.range("heading_deg", s.heading_deg, -180.0, 180.0);
     terrain(&mut c, &s.terrain);
     manoeuvre(&mut c, &s.manoeuvre, &s.terrain, limits);
     for p in s.controller.validate() {
@@ -248,6 +249,7 @@ fn manoeuvre(c: &mut Checks, m: &Manoeuvre, terrain: &TerrainConfig, limits: &Li
         Manoeuvre::DriveTurn(d) => {
             c.positive_at_most("manoeuvre.speed_m_s", d.speed_m_s, MAX_SPEED_M_S);
             c.positive("manoeuvre.accel_m_s2", d.accel_m_s2);
+            c.positive("manoeuvre.jerk_m_s3", d.jerk_m_s3);
             articulation(c, "manoeuvre.articulation_deg", d.articulation_deg, limits);
             if d.articulation_deg < 0.0 {
                 c.fail(

@@ -140,13 +140,15 @@ pub enum Brake {
     Holding(f64),
 }
 
-/// A wheel's spring-applied brake: released, stopping the wheel or holding it where it stopped.
+/// A wheel's spring-applied brake: released, stopping the wheel or holding it where it stopped,
+/// with `capacity_n_m` of torque at most.
 pub fn set_brake(
     world: &mut PhysicsWorld,
     vehicle: &Vehicle,
     model: &ContactModel,
     tyre: Tyre,
     brake: Brake,
+    capacity_n_m: f64,
 ) {
     if let Some(j) = world
         .impulse_joints
@@ -170,6 +172,6 @@ pub fn set_brake(
         j.data
             .set_motor(JointAxis::AngY, target as f32, 0.0, stiffness, damping);
         j.data
-            .set_motor_max_force(JointAxis::AngY, model.brake_max_torque_n_m);
+            .set_motor_max_force(JointAxis::AngY, capacity_n_m as f32);
     }
 }

@@ -146,6 +146,20 @@ pub fn hinge_torques_n_m(world: &PhysicsWorld, vehicle: &Vehicle, id: CylinderId
         })
 }
 
+/// The torque a wheel's brake passed to the wheel about its axle over the last step, N·m,
+/// positive turning it forward (0 with the brake released), from the engine's impulses.
+pub fn brake_torque_n_m(world: &PhysicsWorld, vehicle: &Vehicle, tyre: chassis_model::Tyre) -> f64 {
+    let p = &world.integration_parameters;
+    let per_step = p.num_solver_iterations as f64 / f64::from(p.dt);
+    world
+        .impulse_joints
+        .get(vehicle.wheels[tyre.index()])
+        .filter(|j| j.data.motor_axes.contains(JointAxesMask::ANG_Y))
+        .and_then(|j| j.data.motor(JointAxis::AngY))
+        // The engine reports the impulse on the parent: the wheel gets its opposite.
+        .map_or(0.0, |m| -f64::from(m.impulse) * per_step)
+}
+
 /// A cylinder's base B and rod end C, world.
 pub fn cylinder_ends(
     world: &PhysicsWorld,

@@ -1,5 +1,5 @@
-//! The hydrostatic wheel drive of the actuator stage: one variable pump feeding the six wheel
-//! motors in parallel, stepped every physics step.
+//! The hydrostatic wheel drive: one variable pump feeding the six wheel motors in parallel,
+//! stepped every physics step.
 //!
 //! Parallel motors share one pressure difference Δp, so each gives the same torque
 //! `T = D·Δp` (D the motor's displacement per radian) and every wheel finds its own speed: in an
@@ -7,8 +7,16 @@
 //! wheel is wound up against another. The chain, per step:
 //!
 //! 1. **Speed controller**: the pump's flow is set from the target machine speed v* and the
-//!    measured one v: `Q = 6·D/r · (v* + K·(v* − v) + K_i·∫(v* − v)dt)`, within the pump's
-//!    largest flow. Braked, the pump is at zero flow: the motors then act as pumps against it.
+//!    measured one v: `Q = 6·D/r · (v* + K·(v* − v) + K_i·∫(v* − v)dt) + C·Δp`, within the
+//!    pump's largest flow. The last term is the pump's load compensation: it adds the flow the
+//!    motors leak at the present pressure (C their leakage), so the speed does not sag as the
+//!    slope's load comes and goes (without it the leakage is 45 % of the flow at 2 m/s and
+//!    15 MPa, and the integral alone, at 1 /s, let the speed run from 1.97 to 3.36 m/s in the
+//!    9 km/h turn). The integral stops while the relief valve is open in the direction of the
+//!    error and while the machine is held on its brakes (`set_held`), so a stall does not wind
+//!    it up. Where v exceeds v* the flow falls below what the motors swallow and they pump
+//!    against it: the drive brakes, in either direction, up to the relief. Braked (parked),
+//!    the pump is at zero flow.
 //! 2. **Pressure**: the lines' oil (volume V, bulk modulus β) takes the difference between the
 //!    pump's flow and what the motors swallow, less the motors' leakage:
 //!    `dΔp/dt = β/V · (Q − D·Σω − C·Δp)`, integrated once per step with the wheel speeds of the
@@ -154,6 +162,8 @@ pub struct DriveState {
     pub at_relief: bool,
     /// The speed controller's integral of the speed error, m.
     pub speed_error_m: f64,
+    /// The machine is held on its brakes: the integral is kept as it is.
+    pub held: bool,
 }
 
 /// The hydrostatic drive: its spec and its state.
@@ -180,6 +190,11 @@ impl HydrostaticDrive {
         &self.state
     }
 
+    /// Whether the machine is held on its brakes (the speed controller's integral stops).
+    pub fn set_held(&mut self, held: bool) {
+        self.state.held = held;
+    }
+
     /// One step: the pump set for `target_speed_m_s` (`None`: braked, zero flow) against the
     /// measured machine speed, the pressure moved by the flows, the torque on each wheel (N·m,
     /// positive forward, in tyre order) returned. `wheel_rad_s` are the spins of the last step,
@@ -197,11 +212,21 @@ impl HydrostaticDrive {
         let pump = match target_speed_m_s {
             Some(v) => {
                 let error = v - speed_m_s;
-                let flow =
-                    |i: f64| per_speed * (v + s.speed_gain * error + s.speed_integral_per_s * i);
+                let compensation = s.leakage_m3_s_pa * self.state.pressure_pa;
+                let flow = |i: f64| {
+                    per_speed * (v + s.speed_gain * error + s.speed_integral_per_s * i)
+                        + compensation
+                };
                 let next = integral + error * dt_s;
-                // Anti-windup: the integral grows only while the pump has flow to give for it.
-                if flow(next).abs() <= s.max_pump_flow_m3_s || next.abs() < integral.abs() {
+                // Anti-windup: the integral grows only while the pump has flow to give for it,
+                // the relief does not already hold the pressure the error asks for more of,
+                // and the machine is not held on its brakes.
+                let relieved = self.state.at_relief
+                    && error.signum() == self.state.pressure_pa.signum();
+                let shrinks = next.abs() < integral.abs();
+                if !self.state.held
+                    && ((flow(next).abs() <= s.max_pump_flow_m3_s && !relieved) || shrinks)
+                {
                     integral = next;
                 }
                 flow(integral)
@@ -223,6 +248,7 @@ impl HydrostaticDrive {
             pump_flow_m3_s: pump,
             at_relief: p.abs() >= relief,
             speed_error_m: integral,
+            held: self.state.held,
         };
         let torque = self.torque_n_m();
         let reference = speed_m_s.abs().max(ANTI_SPIN_MIN_SPEED_M_S) / s.wheel_radius_m;
