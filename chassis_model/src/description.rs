@@ -252,6 +252,11 @@ pub struct Drive {
     /// Slip allowance of each motor's anti-spin valve (0.3: throttled 30 % above the machine's
     /// speed).
     pub anti_spin_slip: f64,
+    /// The anti-spin valves' time constant, s.
+    pub anti_spin_response_s: f64,
+    /// The pump's control slews the speed it follows down no faster than this, m/s²: a
+    /// commanded drop in speed is braked at most this hard.
+    pub max_decel_m_s2: f64,
     /// The service brakes (the wheel motors' multi-disc brakes, `wheel.brake_torque_n_m`): the
     /// time constant with which their torque follows what is asked of them, s.
     pub brake_response_s: f64,

@@ -187,9 +187,10 @@ impl RunObserver for Slips {
 /// wheels roll on paths of different radii (the rear outer wheel 57 % faster than the rear
 /// inner one here). Six speed servos locked to one speed could only give them that by
 /// scrubbing; wheels that share one pressure roll at their own speeds, with a longitudinal slip
-/// under 1 %. The bogies' forward wheels cannot: each bogie's two wheels are parallel, so in a
-/// turn the less loaded forward one slides sideways about the rear one (0.4 m/s here) and slips
-/// where it slides.
+/// under 1 %. A bogie's two wheels cannot both: they are parallel, so in a turn one of them
+/// slides sideways about the other and slips where it slides (on the paper's machine, with the
+/// two evenly loaded, the rear one, 0.26 m/s here; on forest_6wl_uneven.toml, whose forward
+/// wheels carried a quarter of the rear ones' load, the forward one, 0.4 m/s).
 #[test]
 fn in_a_steady_articulated_circle_every_rolling_wheel_turns_at_its_own_speed() {
     let s = scenario(
@@ -217,14 +218,26 @@ fn in_a_steady_articulated_circle_every_rolling_wheel_turns_at_its_own_speed() {
     assert!(slips.rows.len() > 100, "{} steps", slips.rows.len());
     for (time, speed, slip, lateral) in &slips.rows {
         assert!((speed - 1.5).abs() < 0.01, "{speed} m/s at {time} s");
+        // Which wheel of each bogie scrubs: the one sliding sideways.
+        let scrubs = |t: Tyre| {
+            t.mount != chassis_model::WheelMount::RearLeg && lateral[t.index()].abs() > 0.1
+        };
+        for side in chassis_model::Side::BOTH {
+            let bogie: Vec<Tyre> = Tyre::ALL
+                .into_iter()
+                .filter(|t| t.side == side && t.mount != chassis_model::WheelMount::RearLeg)
+                .collect();
+            assert_eq!(
+                bogie.iter().filter(|t| scrubs(**t)).count(),
+                1,
+                "{} bogie at {time} s: {lateral:?}",
+                side.name()
+            );
+        }
         for t in Tyre::ALL {
             let i = t.index();
-            if t.mount == chassis_model::WheelMount::BogieFront {
-                assert!(
-                    lateral[i].abs() > 0.1,
-                    "{} at {time} s: {lateral:?}",
-                    t.name()
-                );
+            if scrubs(t) {
+                continue;
             } else {
                 assert!(
                     lateral[i].abs() < 0.01,

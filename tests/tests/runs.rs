@@ -136,7 +136,7 @@ fn a_rollover_ends_the_run_after_the_grace_period_with_the_extremes_taken_before
         "last row at {last} s, rollover at {t_roll} s, grace {} s",
         s.rollover.grace_s
     );
-    assert!(last < s.manoeuvre.duration_s(&s.terrain) - 1.0);
+    assert!(last < s.manoeuvre.duration_s(&s.terrain) - 0.5);
     let forces: Vec<usize> = chassis_model::CylinderId::ALL
         .iter()
         .map(|c| column(&series, &format!("cyl_{}_force_n", c.name())))

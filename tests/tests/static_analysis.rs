@@ -48,13 +48,17 @@ fn level_ground_critical_speed_is_the_papers_formula() {
         gravity_m_s2: 9.81,
     };
     for row in static_analysis(&c, &slope, TurnDirection::Uphill, &[10.0, 25.0, 30.0]) {
-        // On level ground the speed at which the 2-6 index reaches zero is sqrt(g·r·d/h).
+        // On level ground the speed at which the 2-6 index reaches zero is sqrt(g·r·d/h) when
+        // the CM's centripetal acceleration is normal to the 2-6 axis. It points at the turn
+        // centre instead, a few degrees off that normal (θ), so the solved speed is
+        // sqrt(g·r·d/(h·cos θ)): never below the formula, and above it by under 1 % while θ
+        // stays under 11° (the shipped CM, 0.84 m ahead of the rear axle: 0.14 % at 30°).
         let (v_formula, v_solved) = (
             row.v_level_paper_m_s.expect("turning"),
             row.v_slope_paper_axis_m_s.expect("tips"),
         );
         assert!(
-            (v_formula - v_solved).abs() < 1e-3 * v_formula,
+            v_solved >= v_formula * (1.0 - 1e-9) && v_solved < 1.01 * v_formula,
             "{}°: {v_formula} vs {v_solved}",
             row.articulation_deg
         );

@@ -252,15 +252,13 @@ impl RunObserver for TiltLog {
 /// The articulated machine on the table is a statically indeterminate six-tyre support, and its
 /// tyres (200 kN/m) are what share the load: the kinematics' polygon is the answer only for
 /// rigid contacts. With the tyres' statics on the kinematics' nominal geometry (the spring bed
-/// above: no free parameter) the uphill side clears at +20° 38.88°, −20° 41.43° (the polygon:
-/// 40.80°, 43.03°; straight, both give d/h). Then the machine stands on the three downhill
-/// tyres 2, 4, 6, nearly in a line: tyre 4 is 0.10 m off the 2-6 line, so its spring gives
-/// k·l² = 1.9 kN·m/rad about that line against the m·g·h = 5.7 kN·m/rad that tips it (as on the
-/// steady circle, whichever side of the line tyre 4 is on), and it rolls over as soon as the
-/// uphill side is clear. Measured: the uphill loads fall below 0.1 % of the weight at 38.66° and
-/// 41.06°, the tip detector fires at 39.07° and 41.52° (1.6-1.8 s later at 0.25°/s: the roll
-/// carrying the CM past the edge), the waist holds its angle to 0.012° and the legs theirs to
-/// 0.1° throughout.
+/// above: no free parameter) the uphill side clears at +20° 40.16°, −20° 40.21° (the polygon at
+/// +20°: 42.17°; straight, both give d/h; on the uneven machine of forest_6wl_uneven.toml, whose
+/// CM stood 0.05 m further back, 38.88° and 41.43°). Then the machine stands on the three
+/// downhill tyres 2, 4, 6, nearly in a line: tyre 4's spring gives less about that line than the
+/// m·g·h that tips it (checked below, as on the steady circle, whichever side of the line tyre 4
+/// is on), and it rolls over as soon as the uphill side is clear. Measured at +20°: the tip at
+/// 40.44°; the waist holds its angle to 0.05°.
 #[test]
 fn tilt_table_articulated_tips_when_the_tyres_clear_the_uphill_side() {
     let chassis = rigid_grippy();
@@ -333,12 +331,12 @@ fn fit_circle(points: &[(f64, f64)]) -> (f64, f64, f64) {
 
 /// ISO 4138-style steady circle on level ground, waist 25° left, speed ramped at 0.05 m/s²:
 /// the inner side lifts where v² = g·r·d/h says, with r the radius the CM actually runs on
-/// (ball tyres slip outwards as the lateral force grows: 4.2 m at lift-off against the
+/// (ball tyres slip outwards as the lateral force grows: 4.1 m at lift-off against the
 /// kinematic 3.45 m) and d/h about the outer 2-6 axis from the kinematics. Not the polygon's
 /// 6-4 edge: tyre 4 stands only 0.12 m outside the 2-6 line, and its 200 kN/m spring gives
 /// the machine k·l² = 3.0 kN·m/rad about that line, below the m·g·h = 5.7 kN·m/rad that tips
 /// it, so once the inner side is up the machine pivots about 2-6 (checked below).
-/// Measured: 5.58 m/s against 5.43 m/s.
+/// Measured: the CM at 5.64 m/s on a 4.11 m circle against 5.52 m/s.
 #[test]
 fn steady_circle_lift_off_matches_g_r_d_over_h() {
     let chassis = rigid_grippy();

@@ -6,6 +6,8 @@
 //! articulated turn the outer wheels roll faster than the inner ones, and on the straight no
 //! wheel is wound up against another. The chain, per step:
 //!
+//! 0. **The speed followed** (`follow`): the target, falling no faster than the deceleration
+//!    limit (the pump's displacement control slews its flow down at a bounded rate).
 //! 1. **Speed controller**: the pump's flow is set from the target machine speed v* and the
 //!    measured one v: `Q = 6·D/r · (v* + K·(v* − v) + K_i·∫(v* − v)dt) + C·Δp`, within the
 //!    pump's largest flow. The last term is the pump's load compensation: it adds the flow the
@@ -29,7 +31,9 @@
 //!    machine's speed `v / r` by more than `slip · v / r` in the direction its torque drives it
 //!    (faster while driving, slower while braking): its torque falls linearly to zero over a
 //!    further `slip · v / r`, so a lifted wheel turns with the machine and the others keep
-//!    their torque.
+//!    their torque. Each valve's spool follows that throttle with a first-order lag (without
+//!    one, the throttle, a steep function of the wheel's speed at low machine speeds, acted
+//!    within a step on the wheel's 0.55 kg·m² and made the step size part of the answer).
 //!
 //! The leakage is also the drive's damping: the machine's inertia against the oil's stiffness
 //! is a spring-mass pair (about 3 Hz), damped only by what the oil loses.
@@ -71,6 +75,11 @@ pub struct DriveSpec {
     pub speed_integral_per_s: f64,
     /// The anti-spin valves' slip allowance: a wheel faster than `(1 + slip)·v/r` is throttled.
     pub anti_spin_slip: f64,
+    /// The speed the pump follows falls no faster than this, m/s².
+    pub max_decel_m_s2: f64,
+    /// The anti-spin valves' time constant, s: how fast a valve's spool follows the throttle
+    /// its wheel's speed asks for.
+    pub anti_spin_response_s: f64,
 }
 
 /// Below this machine speed the anti-spin valves act as if it were this fast, m/s: starting
@@ -95,9 +104,11 @@ impl DriveSpec {
             bulk_modulus_pa: 1.0e9,
             leakage_m3_s_pa: 4.0e-11,
             max_pump_flow_m3_s: 200.0e-3 / 60.0,
-            speed_gain: 1.0,
-            speed_integral_per_s: 1.0,
+            speed_gain: 3.0,
+            speed_integral_per_s: 3.0,
             anti_spin_slip: 0.3,
+            max_decel_m_s2: 1.5,
+            anti_spin_response_s: 0.02,
         }
     }
 
@@ -116,6 +127,8 @@ impl DriveSpec {
             speed_gain: d.speed_gain,
             speed_integral_per_s: d.speed_integral_per_s,
             anti_spin_slip: d.anti_spin_slip,
+            max_decel_m_s2: d.max_decel_m_s2,
+            anti_spin_response_s: d.anti_spin_response_s,
         }
     }
 
@@ -135,6 +148,7 @@ impl DriveSpec {
             ("line_volume_m3", self.line_volume_m3),
             ("bulk_modulus_pa", self.bulk_modulus_pa),
             ("max_pump_flow_m3_s", self.max_pump_flow_m3_s),
+            ("max_decel_m_s2", self.max_decel_m_s2),
         ] {
             c.positive(key, v);
         }
@@ -143,6 +157,7 @@ impl DriveSpec {
             ("speed_gain", self.speed_gain),
             ("speed_integral_per_s", self.speed_integral_per_s),
             ("anti_spin_slip", self.anti_spin_slip),
+            ("anti_spin_response_s", self.anti_spin_response_s),
         ] {
             c.non_negative(key, v);
         }
@@ -152,7 +167,7 @@ impl DriveSpec {
 }
 
 /// The drive's state.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DriveState {
     /// Pressure difference across the motors, Pa (positive drives forward).
     pub pressure_pa: f64,
@@ -164,6 +179,25 @@ pub struct DriveState {
     pub speed_error_m: f64,
     /// The machine is held on its brakes: the integral is kept as it is.
     pub held: bool,
+    /// The speed the pump follows, m/s: the target, falling no faster than the deceleration
+    /// limit; `None` parked.
+    pub followed_m_s: Option<f64>,
+    /// How far each motor's anti-spin valve is open (1 fully, 0 closed), tyre order.
+    pub anti_spin_open: [f64; 6],
+}
+
+impl Default for DriveState {
+    fn default() -> Self {
+        Self {
+            pressure_pa: 0.0,
+            pump_flow_m3_s: 0.0,
+            at_relief: false,
+            speed_error_m: 0.0,
+            held: false,
+            followed_m_s: None,
+            anti_spin_open: [1.0; 6],
+        }
+    }
 }
 
 /// The hydrostatic drive: its spec and its state.
@@ -195,6 +229,19 @@ impl HydrostaticDrive {
         self.state.held = held;
     }
 
+    /// The speed the pump will follow this step for the target `target_speed_m_s` (`None`:
+    /// parked): the target, or, where it falls faster than the deceleration limit, the last
+    /// speed followed less that limit's worth; from a stop or from parked, the machine's speed
+    /// `speed_m_s`.
+    pub fn follow(&mut self, target_speed_m_s: Option<f64>, speed_m_s: f64, dt_s: f64) -> Option<f64> {
+        let followed = target_speed_m_s.map(|v| {
+            let from = self.state.followed_m_s.unwrap_or(speed_m_s.max(v));
+            v.max(from - self.spec.max_decel_m_s2 * dt_s)
+        });
+        self.state.followed_m_s = followed;
+        followed
+    }
+
     /// One step: the pump set for `target_speed_m_s` (`None`: braked, zero flow) against the
     /// measured machine speed, the pressure moved by the flows, the torque on each wheel (N·m,
     /// positive forward, in tyre order) returned. `wheel_rad_s` are the spins of the last step,
@@ -217,6 +264,14 @@ impl HydrostaticDrive {
                     per_speed * (v + s.speed_gain * error + s.speed_integral_per_s * i)
                         + compensation
                 };
+                // Commanded forward, the pump's swashplate stays on the forward side: it can
+                // fall to zero flow (the motors then brake against it) but never drives the
+                // machine backwards, whatever its integral says.
+                let (lo, hi) = if v >= 0.0 {
+                    (0.0, s.max_pump_flow_m3_s)
+                } else {
+                    (-s.max_pump_flow_m3_s, 0.0)
+                };
                 let next = integral + error * dt_s;
                 // Anti-windup: the integral grows only while the pump has flow to give for it,
                 // the relief does not already hold the pressure the error asks for more of,
@@ -225,18 +280,17 @@ impl HydrostaticDrive {
                     && error.signum() == self.state.pressure_pa.signum();
                 let shrinks = next.abs() < integral.abs();
                 if !self.state.held
-                    && ((flow(next).abs() <= s.max_pump_flow_m3_s && !relieved) || shrinks)
+                    && (((lo..=hi).contains(&flow(next)) && !relieved) || shrinks)
                 {
                     integral = next;
                 }
-                flow(integral)
+                flow(integral).clamp(lo, hi)
             }
             None => {
                 integral = 0.0;
                 0.0
             }
         };
-        let pump = pump.clamp(-s.max_pump_flow_m3_s, s.max_pump_flow_m3_s);
         let motors: f64 = s.motor_displacement_m3_rad * wheel_rad_s.iter().sum::<f64>();
         // The leakage term implicitly, so a large leakage cannot flip the pressure's sign.
         let c = s.bulk_modulus_pa / s.line_volume_m3 * dt_s;
@@ -249,23 +303,35 @@ impl HydrostaticDrive {
             at_relief: p.abs() >= relief,
             speed_error_m: integral,
             held: self.state.held,
+            followed_m_s: self.state.followed_m_s,
+            anti_spin_open: self.state.anti_spin_open,
         };
         let torque = self.torque_n_m();
         let reference = speed_m_s.abs().max(ANTI_SPIN_MIN_SPEED_M_S) / s.wheel_radius_m;
         let band = s.anti_spin_slip * reference;
         let rolling = speed_m_s / s.wheel_radius_m;
-        wheel_rad_s.map(|w| {
+        let follow = if s.anti_spin_response_s > 0.0 {
+            dt_s / (s.anti_spin_response_s + dt_s)
+        } else {
+            1.0
+        };
+        let mut out = [0.0; 6];
+        for (i, &w) in wheel_rad_s.iter().enumerate() {
             // How far the wheel has left the machine's speed in the direction this torque
             // drives it: past the slip allowance the valve throttles the motor, to nothing one
-            // more allowance further on.
+            // more allowance further on. The valve's spool moves there with its lag.
             let ahead = (w - rolling) * torque.signum();
             let over = ahead - band;
-            if over > 0.0 && band > 0.0 {
-                torque * (1.0 - over / band).max(0.0)
+            let open = if over > 0.0 && band > 0.0 {
+                (1.0 - over / band).max(0.0)
             } else {
-                torque
-            }
-        })
+                1.0
+            };
+            let valve = &mut self.state.anti_spin_open[i];
+            *valve += (open - *valve) * follow;
+            out[i] = torque * *valve;
+        }
+        out
     }
 
     /// The motors' torque before the anti-spin valves, N·m.

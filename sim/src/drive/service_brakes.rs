@@ -9,7 +9,8 @@
 //!   to their whole torque at `brake_overspeed_full_m_s` over, against each wheel's spin.
 //! - **Holding** (hill-hold): commanded forward, a machine that has slowed under
 //!   `hill_hold_speed_m_s` with the drive at its relief (it cannot climb), or that rolls back
-//!   faster than that, is held on its brakes: each wheel at the angle where the hold began.
+//!   faster than that, is held on its brakes: each wheel at the angle where the hold began
+//!   (a stall is a machine slowing at the relief; one speeding up from a hold is starting).
 //!   They let go once the target asks the machine to move and the drive's torque carries what
 //!   they hold (their own torque, as the engine reports it, no longer holds the machine back
 //!   against rolling down): a hill start.
@@ -113,6 +114,8 @@ pub struct ServiceBrakes {
     mode: BrakeMode,
     /// The torque reached, as a fraction of the whole (0..1).
     applied: f64,
+    /// The speed of the last step, m/s.
+    last_speed_m_s: f64,
 }
 
 impl ServiceBrakes {
@@ -122,6 +125,7 @@ impl ServiceBrakes {
             spec,
             mode: BrakeMode::Released,
             applied: 0.0,
+            last_speed_m_s: 0.0,
         }
     }
 
@@ -131,6 +135,7 @@ impl ServiceBrakes {
             spec,
             mode: BrakeMode::Parked,
             applied: 1.0,
+            last_speed_m_s: 0.0,
         }
     }
 
@@ -154,10 +159,14 @@ impl ServiceBrakes {
                 let wants_to_move = target > s.hold_speed_m_s;
                 let holding = before == BrakeMode::Holding
                     && !(wants_to_move && sense.held_torque_n_m <= 0.0);
+                // Slowing to a stop with all the drive can give (not a hill start: that
+                // speeds up from the hold).
                 let stalls = wants_to_move
                     && v < s.hold_speed_m_s
+                    && v < self.last_speed_m_s
                     && sense.drive_at_relief
-                    && target - v > s.hold_speed_m_s;
+                    && target - v > s.hold_speed_m_s
+                    && before != BrakeMode::Holding;
                 let rolls_back = v < -s.hold_speed_m_s && target >= 0.0;
                 // Only once the drive brakes as hard as it can: brakes that acted while the
                 // pump still drove would fight it (and lock the lightly loaded wheels).
@@ -179,6 +188,7 @@ impl ServiceBrakes {
             self.applied += (demand - self.applied) * lag_fraction(dt_s, s.response_s);
         }
         self.mode = mode;
+        self.last_speed_m_s = sense.speed_m_s;
         BrakeOrder {
             mode,
             capacity_n_m: self.applied * s.max_torque_n_m,
@@ -255,6 +265,13 @@ mod tests {
         let mut b = ServiceBrakes::new(ServiceBrakeSpec::shipped());
         assert_eq!(
             b.step(&sense(Some(1.0), 0.3, true, 0.0), DT).mode,
+            BrakeMode::Released
+        );
+        // Speeding up at the relief from under the hold speed is a start, not a stall.
+        let mut start = ServiceBrakes::new(ServiceBrakeSpec::shipped());
+        start.step(&sense(Some(1.0), 0.01, true, 0.0), DT);
+        assert_eq!(
+            start.step(&sense(Some(1.0), 0.02, true, 0.0), DT).mode,
             BrakeMode::Released
         );
         let o = b.step(&sense(Some(1.0), 0.04, true, 0.0), DT);

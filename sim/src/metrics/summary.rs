@@ -110,8 +110,9 @@ pub struct Summary {
     /// backwards.
     #[serde(default)]
     pub min_speed_m_s: Option<f64>,
-    /// The most the speed exceeded its target (the manoeuvre's, after any controller's limit)
-    /// until any rollover, m/s.
+    /// The most the speed exceeded its target until any rollover, m/s: the target the drive
+    /// follows (the manoeuvre's after any controller's limit, falling no faster than the
+    /// drive's deceleration limit).
     #[serde(default)]
     pub max_overspeed_m_s: Option<f64>,
     /// When, commanded forward, the machine was first stopped and held on its brakes for
@@ -129,6 +130,21 @@ pub struct Summary {
     pub wheel_spin_s: Option<f64>,
     #[serde(default)]
     pub wheel_slide_s: Option<f64>,
+    /// A drive_turn's largest |speed − target| from 1 s after it first reaches its speed
+    /// until any rollover, m/s.
+    #[serde(default)]
+    pub max_speed_error_m_s: Option<f64>,
+    /// A park's creep: how far the whole CM moved from the first logged step to the last, over
+    /// the time between, m/s.
+    #[serde(default)]
+    pub creep_m_s: Option<f64>,
+    /// The brakes' and the motors' torque on the six wheels together at the last logged step
+    /// before any rollover, N·m, positive turning them forward: parked on a slope, what holds
+    /// the machine (m·g·sin α·r facing up it, its negative facing down).
+    #[serde(default)]
+    pub final_wheel_torque_n_m: Option<f64>,
+    #[serde(skip)]
+    creep_from: Option<(f64, nalgebra::Vector3<f64>)>,
     pub saturation_counts: SaturationCounts,
     /// Logged steps observed.
     pub steps: u64,
@@ -185,6 +201,9 @@ macro_rules! with_numeric_figures {
             runaway_time_s,
             wheel_spin_s,
             wheel_slide_s,
+            max_speed_error_m_s,
+            creep_m_s,
+            final_wheel_torque_n_m,
             wheel_unloaded_fraction,
             tilt_liftoff_deg,
             tilt_tip_deg,
@@ -239,13 +258,21 @@ pub fn slip_margin_m_s(ground_m_s: f64) -> f64 {
 pub struct DriveObservation {
     pub time_s: f64,
     pub speed_m_s: f64,
-    /// The speed target (the manoeuvre's after any limit); `None` parked.
+    /// The speed target the drive follows; `None` parked.
     pub target_m_s: Option<f64>,
     /// How long the machine has been held on its brakes while commanded forward, s (0: not).
     pub held_forward_s: f64,
     /// Per tyre: loaded and spinning, loaded and sliding.
     pub spinning: [bool; 6],
     pub sliding: [bool; 6],
+    /// A drive_turn 1 s or more past first reaching its speed: its speed error counts.
+    pub speed_settled: bool,
+    /// A park: its creep is measured.
+    pub parked_manoeuvre: bool,
+    /// The whole CM, world, m.
+    pub cm_m: nalgebra::Vector3<f64>,
+    /// The brakes' and the motors' torque on the six wheels together, N·m, positive forward.
+    pub wheel_torque_n_m: f64,
 }
 
 /// Keep the first occurrence of the least finite value; true when `value` is the new one.
@@ -319,6 +346,10 @@ impl Summary {
             runaway_time_s: None,
             wheel_spin_s: None,
             wheel_slide_s: None,
+            max_speed_error_m_s: None,
+            creep_m_s: None,
+            final_wheel_torque_n_m: None,
+            creep_from: None,
             saturation_counts: SaturationCounts::default(),
             steps: 0,
             wheel_unloaded_fraction: None,
@@ -476,6 +507,19 @@ impl Summary {
         let slide = d.sliding.iter().any(|&s| s);
         *self.wheel_spin_s.get_or_insert(0.0) += if spin { period_s } else { 0.0 };
         *self.wheel_slide_s.get_or_insert(0.0) += if slide { period_s } else { 0.0 };
+        if let (true, Some(target)) = (d.speed_settled, d.target_m_s) {
+            track_max((d.speed_m_s - target).abs(), &mut self.max_speed_error_m_s);
+        }
+        if d.parked_manoeuvre {
+            match self.creep_from {
+                None => self.creep_from = Some((d.time_s, d.cm_m)),
+                Some((t0, cm0)) if d.time_s > t0 => {
+                    self.creep_m_s = Some((d.cm_m - cm0).norm() / (d.time_s - t0));
+                }
+                Some(_) => {}
+            }
+        }
+        self.final_wheel_torque_n_m = Some(d.wheel_torque_n_m);
     }
 
     /// Every time in the summary rounded to the decimals of the log period `period_s`.

@@ -134,6 +134,7 @@ impl World<'_> {
         let spins =
             Tyre::ALL.map(|t| readout::wheel_spin_rate_rad_s(&self.physics, &self.vehicle, t));
         let speed = self.speed_m_s();
+        let target_speed_m_s = self.drive.follow(target_speed_m_s, speed, dt);
         let held_torque_n_m = Tyre::ALL
             .iter()
             .map(|&t| readout::brake_torque_n_m(&self.physics, &self.vehicle, t))
@@ -158,6 +159,7 @@ impl World<'_> {
         };
         let torques = self.drive.step(target_speed_m_s, speed, &spins, dt);
         inputs::set_wheel_torques(&mut self.physics, &self.vehicle, &torques);
+        self.wheel_torques_n_m = torques;
         for t in Tyre::ALL {
             let i = t.index();
             let before = self.brakes[i];

@@ -10,12 +10,14 @@ use crate::record::{RecordError, TimeseriesWriter};
 use controllers::Controller;
 use std::path::Path;
 
-/// The time series' columns after the metrics: the targets, the drive's pressure, the service
+/// The time series' columns after the metrics: the targets, the speed the drive follows (the
+/// target slewed down at its deceleration limit; 0 parked), the drive's pressure, the service
 /// brakes (what they are asked for: 0 released, 1 retarding, 2 holding, 3 parked; the torque
 /// they have reached as a fraction of theirs), how many loaded wheels spin and slide, then the
 /// controller's signals.
-const TARGET_COLUMNS: [&str; 8] = [
+const TARGET_COLUMNS: [&str; 9] = [
     "target_speed_m_s",
+    "drive_speed_m_s",
     "target_articulation_deg",
     "table_tilt_deg",
     "drive_pressure_mpa",
@@ -55,6 +57,7 @@ pub(super) fn tick(
     let brakes = &state.world.service_brakes;
     let mut extra = vec![
         targets.speed_m_s,
+        state.world.drive.state().followed_m_s.unwrap_or(0.0),
         targets.articulation_rad.to_degrees(),
         targets.tilt_rad.to_degrees(),
         state.world.drive.state().pressure_pa * 1e-6,
@@ -127,13 +130,40 @@ fn observe_actuators(
     let threshold = model.scenario.rollover.liftoff_threshold_n;
     let loaded = |i: usize| sample.tyres[i].load_n > threshold;
     let margin = |i: usize| crate::metrics::slip_margin_m_s(sample.tyres[i].ground_speed_m_s);
+    // The slip in the sense the wheel moves over the ground (the sense it turns, standing
+    // still): positive its tread runs ahead (spinning), negative it lags (sliding, a locked
+    // wheel sliding backwards among them).
+    let slip = |i: usize| {
+        let t = &sample.tyres[i];
+        let tread = t.slip_m_s + t.ground_speed_m_s;
+        let sense = if t.ground_speed_m_s.abs() > 0.05 {
+            t.ground_speed_m_s.signum()
+        } else {
+            tread.signum()
+        };
+        t.slip_m_s * sense
+    };
+    let (speed_settled, parked_manoeuvre) = match &model.scenario.manoeuvre {
+        crate::scenario::Manoeuvre::DriveTurn(d) => (t >= d.cruise_from_s() + 1.0, false),
+        crate::scenario::Manoeuvre::Park(_) => (false, true),
+        _ => (false, false),
+    };
+    let world = &state.world;
+    let brakes: f64 = chassis_model::Tyre::ALL
+        .iter()
+        .map(|&tyre| crate::vehicle::readout::brake_torque_n_m(&world.physics, &world.vehicle, tyre))
+        .sum();
     let drive = crate::metrics::DriveObservation {
         time_s: t,
         speed_m_s: sample.speed_m_s,
-        target_m_s: (!model.scenario.brakes_applied(t)).then_some(state.targets.speed_m_s),
+        target_m_s: state.world.drive.state().followed_m_s,
         held_forward_s: state.world.held_forward_s,
-        spinning: std::array::from_fn(|i| loaded(i) && sample.tyres[i].slip_m_s > margin(i)),
-        sliding: std::array::from_fn(|i| loaded(i) && sample.tyres[i].slip_m_s < -margin(i)),
+        spinning: std::array::from_fn(|i| loaded(i) && slip(i) > margin(i)),
+        sliding: std::array::from_fn(|i| loaded(i) && slip(i) < -margin(i)),
+        speed_settled,
+        parked_manoeuvre,
+        cm_m: sample.whole.cm_m.coords,
+        wheel_torque_n_m: brakes + world.wheel_torques_n_m.iter().sum::<f64>(),
     };
     state
         .metrics

@@ -42,6 +42,8 @@ pub struct World<'a> {
     pub service_brakes: ServiceBrakes,
     /// How long the machine has been held on its brakes while commanded forward, s.
     pub held_forward_s: f64,
+    /// The drive's torque on each wheel in the last step, N·m, positive forward.
+    pub wheel_torques_n_m: [f64; 6],
     /// The steering geometry at the assembly pose, for the path curvature the controller sees.
     pub axles: chassis_model::steering::AxleDistances,
     /// The heading the machine started on, rad, in the slope plane from the contour (world x)
@@ -114,6 +116,7 @@ impl<'a> World<'a> {
             brakes: [Brake::Holding(0.0); 6],
             service_brakes: ServiceBrakes::applied(ServiceBrakeSpec::from_chassis(chassis)),
             held_forward_s: 0.0,
+            wheel_torques_n_m: [0.0; 6],
             axles,
             heading_rad,
         })

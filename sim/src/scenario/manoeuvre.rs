@@ -66,6 +66,14 @@ fn default_jerk() -> f64 {
     3.0
 }
 
+impl DriveTurn {
+    /// When the S-curve first reaches the cruise speed, s.
+    pub fn cruise_from_s(&self) -> f64 {
+        let peak = self.accel_m_s2.min((self.speed_m_s * self.jerk_m_s3).sqrt());
+        self.speed_m_s / peak + peak / self.jerk_m_s3
+    }
+}
+
 /// The speed at `t_s` of an S-curve from rest to `speed`: the acceleration rising at `jerk` to
 /// `accel` (to less, if the speed is reached first), held, and falling at `jerk` to zero as the
 /// speed arrives.
@@ -74,6 +82,7 @@ pub fn s_curve_speed(t_s: f64, speed: f64, accel: f64, jerk: f64) -> f64 {
     // The ramp's own time, and the acceleration it reaches.
     let peak = accel.min((speed * jerk).sqrt());
     let ramp = peak / jerk;
+    // The same as DriveTurn::cruise_from_s.
     let end = speed / peak + ramp;
     if t >= end {
         speed
@@ -248,6 +257,7 @@ mod tests {
         Manoeuvre::DriveTurn(DriveTurn {
             speed_m_s: 9.0,
             accel_m_s2: 1.5,
+            jerk_m_s3: 3.0,
             articulation_deg: 30.0,
             turn_start_s: 8.0,
             articulation_rate_deg_s: 10.0,
@@ -259,10 +269,24 @@ mod tests {
     #[test]
     fn drive_turn_speed_ramps_then_holds() {
         let m = drive_turn();
+        // The S-curve: 0.5 s of jerk at 3 m/s³ to 1.5 m/s², held, 0.5 s of jerk off; at 9 m/s
+        // from 6.5 s.
         assert_eq!(m.target_speed_m_s(-1.0), 0.0);
-        assert!((m.target_speed_m_s(2.0) - 3.0).abs() < 1e-12);
-        assert_eq!(m.target_speed_m_s(6.0), 9.0);
+        assert!((m.target_speed_m_s(0.5) - 0.375).abs() < 1e-12);
+        assert!((m.target_speed_m_s(2.0) - (0.375 + 1.5 * 1.5)).abs() < 1e-12);
+        assert!((m.target_speed_m_s(6.25) - (9.0 - 1.5 * 0.25 * 0.25)).abs() < 1e-12);
+        assert_eq!(m.target_speed_m_s(6.5), 9.0);
         assert_eq!(m.target_speed_m_s(15.0), 9.0);
+        let Manoeuvre::DriveTurn(d) = &m else {
+            unreachable!()
+        };
+        assert!((d.cruise_from_s() - 6.5).abs() < 1e-12);
+        // A speed too low for the whole acceleration: a triangle of jerk, smooth at both ends.
+        let (v, a, j) = (0.3, 1.5, 3.0);
+        let peak = (v * j).sqrt();
+        let end = v / peak + peak / j;
+        assert!((s_curve_speed(0.5 * end, v, a, j) - 0.5 * v).abs() < 1e-12);
+        assert_eq!(s_curve_speed(end, v, a, j), v);
     }
 
     #[test]
