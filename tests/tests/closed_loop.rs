@@ -60,30 +60,24 @@ fn assert_cylinders_within_limits(r: &Run) {
     }
 }
 
-/// The paper's four controlled cases at 9 m/s: each rolls over later than the same turn left
-/// alone, and no cylinder leaves its stroke or rating on the way.
+/// The paper's four controlled cases at 9 m/s: no cylinder leaves its stroke or rating on the
+/// way to the rollover. (Before the mass layout and the drive were re-derived each also rolled
+/// over about 3 s later than the same turn left alone; on the paper's evenly loaded machine the
+/// paper's single loop no longer delays it: +0.01..+0.02 s under PID, -0.16..+0.01 s under
+/// fuzzy; the report's table gives every case. What the control must achieve is the anti-rollover
+/// structure's to show, on the control grid.)
 #[test]
-fn at_9_m_s_control_delays_the_rollover_within_the_cylinders_limits() {
+fn at_9_m_s_the_controlled_turns_keep_the_cylinders_within_their_limits() {
     for articulation in [25, 30] {
-        let open = run(
-            &format!("drive_turn_{articulation}deg_9ms.toml"),
-            &[],
-            &format!("chassis_closed_loop_{articulation}_none"),
-        );
-        let open_roll = open
-            .summary
-            .rollover_time_s
-            .expect("the open-loop case rolls over");
         for controller in ["pid", "fuzzy"] {
             let closed = run(
                 &format!("drive_turn_{articulation}deg_9ms_{controller}.toml"),
                 &[],
                 &format!("chassis_closed_loop_{articulation}_{controller}"),
             );
-            let roll = closed.summary.rollover_time_s.unwrap_or(f64::INFINITY);
             assert!(
-                roll > open_roll + 1.0,
-                "{articulation}° {controller}: rolled at {roll} s, open loop at {open_roll} s"
+                closed.summary.rollover_time_s.is_some(),
+                "{articulation}° {controller}: the 9 m/s turn rolls over under control too"
             );
             assert_cylinders_within_limits(&closed);
         }

@@ -53,7 +53,7 @@ fn the_default_run_says_it_rolled_over_and_where_its_files_are() {
         "{text}"
     );
     assert!(
-        lines[1].starts_with("ROLLED OVER at 11.") && lines[1].contains("rolled past 45°"),
+        lines[1].starts_with("ROLLED OVER at 14.") && lines[1].contains("rolled past 45°"),
         "{text}"
     );
     for label in [

@@ -35,6 +35,7 @@ pub fn describe(summary: &Summary, cx: &Context<'_>) -> String {
     liftoffs(&mut rows, summary, s);
     cylinders(&mut rows, summary, cx.chassis);
     motion(&mut rows, summary);
+    drive(&mut rows, summary);
     manoeuvre_figures(&mut rows, summary);
     run_figures(&mut rows, summary, &cx.files);
     rows.text
@@ -160,6 +161,55 @@ fn motion(rows: &mut Rows, summary: &Summary) {
         rows.row(
             "speed given up",
             format!("{v:.2} m/s below the manoeuvre's speed at most, after the turn starts"),
+        );
+    }
+}
+
+/// What the drive and the brakes did: the least speed (below zero, the machine ran backwards),
+/// a stall held on the brakes, a runaway past the target, the time wheels spun or slid, and a
+/// park's creep.
+fn drive(rows: &mut Rows, summary: &Summary) {
+    if let Some(v) = summary.min_speed_m_s {
+        let mut text = format!("{v:.2} m/s least");
+        if let Some(over) = summary.max_overspeed_m_s.filter(|o| *o > 0.0) {
+            let _ = write!(text, ", {over:.2} m/s over its target at most");
+        }
+        if v < 0.0 {
+            text.push_str(" (below zero: it ran backwards)");
+        }
+        rows.row("forward speed", text);
+    }
+    match (summary.stalled_time_s, summary.runaway_time_s) {
+        (None, None) => {}
+        (stalled, runaway) => {
+            let mut parts = Vec::new();
+            if let Some(t) = stalled {
+                parts.push(format!("stalled at {t:.2} s, held on its brakes"));
+            }
+            if let Some(t) = runaway {
+                parts.push(format!(
+                    "ran away at {t:.2} s (faster than its target by more than 10 %)"
+                ));
+            }
+            rows.row("drive", parts.join("; "));
+        }
+    }
+    let spin = summary.wheel_spin_s.unwrap_or(0.0);
+    let slide = summary.wheel_slide_s.unwrap_or(0.0);
+    if spin > 0.0 || slide > 0.0 {
+        rows.row(
+            "wheels spun, slid",
+            format!("{spin:.2} s, {slide:.2} s (a loaded wheel off its rolling speed by over 10 %)"),
+        );
+    }
+    if let Some(c) = summary.creep_m_s {
+        rows.row(
+            "creep",
+            if c < 0.01 {
+                format!("{:.3} mm/s", c * 1e3)
+            } else {
+                format!("{c:.2} m/s: sliding, not held")
+            },
         );
     }
 }

@@ -131,3 +131,30 @@ fn the_cylinders_range_reserve_and_the_speed_given_up_are_read_out() {
         "{text}"
     );
 }
+
+#[test]
+fn a_stall_a_runaway_spinning_and_sliding_wheels_and_a_slide_on_the_brakes_are_read_out() {
+    let (scenario, chassis) = default_run();
+    let mut s = Summary::new();
+    s.complete();
+    s.min_speed_m_s = Some(-0.004);
+    s.max_overspeed_m_s = Some(0.31);
+    s.stalled_time_s = Some(9.5);
+    s.runaway_time_s = Some(12.25);
+    s.wheel_spin_s = Some(5.45);
+    s.wheel_slide_s = Some(2.38);
+    let text = describe(&s, &context(&scenario, &chassis));
+    for line in [
+        "forward speed            -0.00 m/s least, 0.31 m/s over its target at most (below zero: it ran backwards)",
+        "drive                    stalled at 9.50 s, held on its brakes; ran away at 12.25 s",
+        "wheels spun, slid        5.45 s, 2.38 s",
+    ] {
+        assert!(text.contains(line), "{line}\n{text}");
+    }
+    s.creep_m_s = Some(3.63);
+    let text = describe(&s, &context(&scenario, &chassis));
+    assert!(text.contains("creep                    3.63 m/s: sliding, not held"), "{text}");
+    s.creep_m_s = Some(2.4e-6);
+    let text = describe(&s, &context(&scenario, &chassis));
+    assert!(text.contains("creep                    0.002 mm/s"), "{text}");
+}
