@@ -249,3 +249,74 @@ fn in_a_steady_articulated_circle_every_rolling_wheel_turns_at_its_own_speed() {
         }
     }
 }
+
+/// The paper's machine on the 30° slope, the default turn: from the start until the turn no
+/// tyre is unloaded, the uphill ones included (before the mass layout was re-derived for even
+/// loads, tyre 1 carried nothing for the whole run), accelerating on the S-curve as well.
+#[test]
+fn on_the_30_degree_slope_every_tyre_carries_load_until_the_turn() {
+    let s = scenario("scenarios/paper/drive_turn_30deg_9ms.toml", &[]);
+    let turn_start = match &s.manoeuvre {
+        sim::scenario::Manoeuvre::DriveTurn(d) => d.turn_start_s,
+        _ => unreachable!("the default run is a drive_turn"),
+    };
+    let dir = scratch("chassis_drive_loaded_before_turn");
+    let summary = chassis_tests::run(&s, &chassis(), &dir);
+    assert_eq!(summary.status, sim::metrics::Status::Completed);
+    let series = chassis_tests::timeseries(&dir);
+    let time = chassis_tests::column(&series, "time_s");
+    let threshold = s.rollover.liftoff_threshold_n;
+    for t in Tyre::ALL {
+        let load = chassis_tests::column(&series, &format!("load_w{}_n", t.number));
+        let least = series
+            .rows
+            .iter()
+            .filter(|r| r[time] < turn_start)
+            .map(|r| r[load])
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            least > threshold,
+            "{}: {least:.0} N before the turn (lift-off below {threshold} N)",
+            t.name()
+        );
+    }
+}
+
+/// The paper's turn read as km/h (2.5 m/s, 30° toward uphill on the 30° slope), left alone:
+/// from 1 s after the turn starts to the end, wherever no loaded wheel spins or slides, the
+/// speed is within 5 % of its target (before the drive was re-derived it ran from 1.97 to
+/// 3.36 m/s). In this turn light wheels spin for most of the time (the equal-pressure motors
+/// give each the same torque); the steps judged are the others, and there must be some.
+#[test]
+fn the_9_km_h_turn_holds_its_speed_wherever_the_wheels_grip() {
+    let s = scenario("scenarios/paper/drive_turn_30deg_9kmh.toml", &[]);
+    let (turn_start, target) = match &s.manoeuvre {
+        sim::scenario::Manoeuvre::DriveTurn(d) => (d.turn_start_s, d.speed_m_s),
+        _ => unreachable!("a drive_turn"),
+    };
+    let dir = scratch("chassis_drive_9kmh_speed");
+    let summary = chassis_tests::run(&s, &chassis(), &dir);
+    assert!(!summary.rollover);
+    let series = chassis_tests::timeseries(&dir);
+    let col = |name: &str| chassis_tests::column(&series, name);
+    let (time, speed, spinning, sliding) = (
+        col("time_s"),
+        col("speed_m_s"),
+        col("wheels_spinning"),
+        col("wheels_sliding"),
+    );
+    let gripping: Vec<&Vec<f64>> = series
+        .rows
+        .iter()
+        .filter(|r| r[time] >= turn_start + 1.0 && r[spinning] == 0.0 && r[sliding] == 0.0)
+        .collect();
+    assert!(gripping.len() > 50, "{} steps judged", gripping.len());
+    for r in gripping {
+        assert!(
+            (r[speed] - target).abs() < 0.05 * target,
+            "{} m/s at {} s",
+            r[speed],
+            r[time]
+        );
+    }
+}

@@ -248,7 +248,10 @@ impl Chassis {
                 })?,
                 p.display().to_string(),
             ),
-            None => (DEFAULT_CHASSIS_TOML.to_owned(), DEFAULT_CHASSIS_NAME.to_owned()),
+            None => (
+                DEFAULT_CHASSIS_TOML.to_owned(),
+                DEFAULT_CHASSIS_NAME.to_owned(),
+            ),
         };
         if set.is_empty() {
             return Self::from_toml(&text, &name);
@@ -260,13 +263,11 @@ impl Chassis {
             message: toml_message(e, &text),
         })?;
         merge(&mut table, set);
-        let desc: ChassisDescription =
-            serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
-                ChassisError::Parse {
-                    file: source.clone(),
-                    key: format!("chassis_set.{}", e.path()),
-                    message: e.into_inner().message().to_string(),
-                }
+        let desc: ChassisDescription = serde_path_to_error::deserialize(toml::Value::Table(table))
+            .map_err(|e| ChassisError::Parse {
+                file: source.clone(),
+                key: format!("chassis_set.{}", e.path()),
+                message: e.into_inner().message().to_string(),
             })?;
         Self::from_description(desc, &source)
     }

@@ -269,8 +269,14 @@ fn drive(c: &mut Checks, dr: &Drive) {
     c.positive("drive.max_decel_m_s2", dr.max_decel_m_s2);
     c.non_negative("drive.anti_spin_response_s", dr.anti_spin_response_s);
     c.non_negative("drive.brake_response_s", dr.brake_response_s);
-    c.non_negative("drive.brake_overspeed_start_m_s", dr.brake_overspeed_start_m_s);
-    c.positive("drive.brake_overspeed_full_m_s", dr.brake_overspeed_full_m_s);
+    c.non_negative(
+        "drive.brake_overspeed_start_m_s",
+        dr.brake_overspeed_start_m_s,
+    );
+    c.positive(
+        "drive.brake_overspeed_full_m_s",
+        dr.brake_overspeed_full_m_s,
+    );
     c.positive("drive.hill_hold_speed_m_s", dr.hill_hold_speed_m_s);
     if dr.brake_overspeed_full_m_s <= dr.brake_overspeed_start_m_s
         && dr.brake_overspeed_full_m_s.is_finite()

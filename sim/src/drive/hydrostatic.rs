@@ -108,7 +108,7 @@ impl DriveSpec {
             speed_integral_per_s: 3.0,
             anti_spin_slip: 0.3,
             max_decel_m_s2: 1.5,
-            anti_spin_response_s: 0.02,
+            anti_spin_response_s: 0.01,
         }
     }
 
@@ -233,7 +233,12 @@ impl HydrostaticDrive {
     /// parked): the target, or, where it falls faster than the deceleration limit, the last
     /// speed followed less that limit's worth; from a stop or from parked, the machine's speed
     /// `speed_m_s`.
-    pub fn follow(&mut self, target_speed_m_s: Option<f64>, speed_m_s: f64, dt_s: f64) -> Option<f64> {
+    pub fn follow(
+        &mut self,
+        target_speed_m_s: Option<f64>,
+        speed_m_s: f64,
+        dt_s: f64,
+    ) -> Option<f64> {
         let followed = target_speed_m_s.map(|v| {
             let from = self.state.followed_m_s.unwrap_or(speed_m_s.max(v));
             v.max(from - self.spec.max_decel_m_s2 * dt_s)
@@ -276,12 +281,10 @@ impl HydrostaticDrive {
                 // Anti-windup: the integral grows only while the pump has flow to give for it,
                 // the relief does not already hold the pressure the error asks for more of,
                 // and the machine is not held on its brakes.
-                let relieved = self.state.at_relief
-                    && error.signum() == self.state.pressure_pa.signum();
+                let relieved =
+                    self.state.at_relief && error.signum() == self.state.pressure_pa.signum();
                 let shrinks = next.abs() < integral.abs();
-                if !self.state.held
-                    && (((lo..=hi).contains(&flow(next)) && !relieved) || shrinks)
-                {
+                if !self.state.held && (((lo..=hi).contains(&flow(next)) && !relieved) || shrinks) {
                     integral = next;
                 }
                 flow(integral).clamp(lo, hi)

@@ -301,7 +301,10 @@ mod tests {
         let spec = ServiceBrakeSpec::shipped();
         let mut b = ServiceBrakes::applied(spec);
         let o = b.step(&sense(None, 0.0, false, 0.0), DT);
-        assert_eq!((o.mode, o.capacity_n_m), (BrakeMode::Parked, spec.max_torque_n_m));
+        assert_eq!(
+            (o.mode, o.capacity_n_m),
+            (BrakeMode::Parked, spec.max_torque_n_m)
+        );
         let o = b.step(&sense(Some(1.0), 0.5, false, 0.0), DT);
         assert_eq!((o.mode, o.capacity_n_m), (BrakeMode::Released, 0.0));
     }

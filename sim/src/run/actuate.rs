@@ -6,8 +6,8 @@
 
 use super::world::World;
 use super::{Model, State};
-use crate::scenario::{Manoeuvre, Scenario};
 use crate::drive::{BrakeMode, BrakeSense};
+use crate::scenario::{Manoeuvre, Scenario};
 use crate::vehicle::inputs::{Brake, HingeSpring};
 use crate::vehicle::{ContactModel, convert, inputs, readout};
 use chassis_model::{CylinderId, Tyre};

@@ -151,7 +151,9 @@ fn observe_actuators(
     let world = &state.world;
     let brakes: f64 = chassis_model::Tyre::ALL
         .iter()
-        .map(|&tyre| crate::vehicle::readout::brake_torque_n_m(&world.physics, &world.vehicle, tyre))
+        .map(|&tyre| {
+            crate::vehicle::readout::brake_torque_n_m(&world.physics, &world.vehicle, tyre)
+        })
         .sum();
     let drive = crate::metrics::DriveObservation {
         time_s: t,

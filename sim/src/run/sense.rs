@@ -20,7 +20,10 @@ pub fn take(world: &World<'_>, time_s: f64) -> Sample {
         let (v, w) = readout::body_velocity(&world.physics, &world.vehicle, id);
         // The wheel spins: its heading is its axle's, turned into the ground plane.
         let axle = pose.rotation * Vector3::y();
-        let heading = axle.cross(&n).try_normalize(1e-9).unwrap_or_else(Vector3::x);
+        let heading = axle
+            .cross(&n)
+            .try_normalize(1e-9)
+            .unwrap_or_else(Vector3::x);
         let along = v.dot(&heading);
         TyreSample {
             contact_m: Point3::from(centre - r * n),

@@ -185,9 +185,15 @@ pub(super) fn groups(physics: &PhysicsWorld, vehicle: &Vehicle) -> [Group; 3] {
 /// Where to put the rear frame so the machine stands on the ground just above it: aligned
 /// with the slope, turned about its normal by `heading_rad` from the contour (positive toward
 /// the slope frame's +y), lifted along the normal until no tyre is below the surface.
-fn placement(chassis: &Chassis, terrain: &Terrain, pose: &Pose, heading_rad: f64) -> Isometry3<f64> {
+fn placement(
+    chassis: &Chassis,
+    terrain: &Terrain,
+    pose: &Pose,
+    heading_rad: f64,
+) -> Isometry3<f64> {
     let config = Kinematics::new(chassis).configuration(pose);
-    let tilt = terrain.ground_frame() * UnitQuaternion::from_axis_angle(&Vector3::z_axis(), heading_rad);
+    let tilt =
+        terrain.ground_frame() * UnitQuaternion::from_axis_angle(&Vector3::z_axis(), heading_rad);
     let normal = terrain.normal();
     let lowest = config
         .wheel_centres

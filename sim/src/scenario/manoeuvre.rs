@@ -69,7 +69,9 @@ fn default_jerk() -> f64 {
 impl DriveTurn {
     /// When the S-curve first reaches the cruise speed, s.
     pub fn cruise_from_s(&self) -> f64 {
-        let peak = self.accel_m_s2.min((self.speed_m_s * self.jerk_m_s3).sqrt());
+        let peak = self
+            .accel_m_s2
+            .min((self.speed_m_s * self.jerk_m_s3).sqrt());
         self.speed_m_s / peak + peak / self.jerk_m_s3
     }
 }

@@ -237,7 +237,10 @@ fn parked_loads_n(chassis: &Chassis) -> anyhow::Result<[f64; 6]> {
         fn on_start(&mut self, _: &sim::run::RunStart<'_>) -> Result<(), sim::run::ObserverError> {
             Ok(())
         }
-        fn on_log_tick(&mut self, tick: &sim::run::LogTick<'_>) -> Result<(), sim::run::ObserverError> {
+        fn on_log_tick(
+            &mut self,
+            tick: &sim::run::LogTick<'_>,
+        ) -> Result<(), sim::run::ObserverError> {
             if tick.time_s > self.from_s {
                 for (sum, tyre) in self.sum_n.iter_mut().zip(&tick.sample.tyres) {
                     *sum += tyre.load_n;

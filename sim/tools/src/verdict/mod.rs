@@ -199,7 +199,9 @@ fn drive(rows: &mut Rows, summary: &Summary) {
     if spin > 0.0 || slide > 0.0 {
         rows.row(
             "wheels spun, slid",
-            format!("{spin:.2} s, {slide:.2} s (a loaded wheel off its rolling speed by over 10 %)"),
+            format!(
+                "{spin:.2} s, {slide:.2} s (a loaded wheel off its rolling speed by over 10 %)"
+            ),
         );
     }
     if let Some(c) = summary.creep_m_s {

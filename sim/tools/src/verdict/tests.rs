@@ -153,8 +153,14 @@ fn a_stall_a_runaway_spinning_and_sliding_wheels_and_a_slide_on_the_brakes_are_r
     }
     s.creep_m_s = Some(3.63);
     let text = describe(&s, &context(&scenario, &chassis));
-    assert!(text.contains("creep                    3.63 m/s: sliding, not held"), "{text}");
+    assert!(
+        text.contains("creep                    3.63 m/s: sliding, not held"),
+        "{text}"
+    );
     s.creep_m_s = Some(2.4e-6);
     let text = describe(&s, &context(&scenario, &chassis));
-    assert!(text.contains("creep                    0.002 mm/s"), "{text}");
+    assert!(
+        text.contains("creep                    0.002 mm/s"),
+        "{text}"
+    );
 }
