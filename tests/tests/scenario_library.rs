@@ -83,3 +83,36 @@ fn the_uneven_variant_differs_from_the_shipped_chassis_only_in_the_frames_cms() 
     expected.front_frame.inertial.cm_m = [0.60, 0.0, 0.10];
     assert_eq!(variant.description(), &expected);
 }
+
+/// A scenario's `chassis_set` lays values over its chassis file: a value changed is the machine
+/// changed, a bad one is refused as the chassis file's would be, naming the key, and a key the
+/// chassis has not is named as `chassis_set.<table>`.
+#[test]
+fn chassis_set_changes_one_value_and_its_mistakes_name_the_key() {
+    let prepare = |set: &str| {
+        let s = sim::scenario::Scenario::from_str_with_base(
+            &format!("name = \"set\"\n{set}\n[manoeuvre]\ntype = \"park\"\nduration_s = 1.0\n"),
+            "set.toml",
+            std::path::Path::new("."),
+            &[],
+        )
+        .expect("the scenario parses");
+        sim::run::Prepared::new(s, None)
+    };
+    let weak = prepare("[chassis_set.drive]\nrelief_pressure_pa = 5.0e6").expect("a valid value");
+    assert_eq!(weak.chassis.description().drive.relief_pressure_pa, 5.0e6);
+    assert!(weak.chassis.source().contains("chassis_set"));
+    let negative = prepare("[chassis_set.drive]\nrelief_pressure_pa = -1.0")
+        .err()
+        .expect("refused");
+    let text = sim::error_chain::ErrorChain(&negative).to_string();
+    assert!(text.contains("drive.relief_pressure_pa"), "{text}");
+    let typo = prepare("[chassis_set.drive]\nrelif_pressure_pa = 5.0e6")
+        .err()
+        .expect("refused");
+    let text = sim::error_chain::ErrorChain(&typo).to_string();
+    assert!(
+        text.contains("chassis_set.drive") && text.contains("relif_pressure_pa"),
+        "{text}"
+    );
+}
