@@ -11,7 +11,8 @@
 //! 1. **Speed controller**: the pump's flow is set from the target machine speed v* and the
 //!    measured one v: `Q = 6·D/r · (v* + K·(v* − v) + K_i·∫(v* − v)dt) + C·Δp`, within the
 //!    pump's largest flow. The last term is the pump's load compensation: it adds the flow the
-//!    motors leak at the present pressure (C their leakage), so the speed does not sag as the
+//!    motors leak at the pressure through a 0.5 s low pass (C their leakage; the oil column's
+//!    ringing, faster, is left to the leakage to damp), so the speed does not sag as the
 //!    slope's load comes and goes (without it the leakage is 45 % of the flow at 2 m/s and
 //!    15 MPa, and the integral alone, at 1 /s, let the speed run from 1.97 to 3.36 m/s in the
 //!    9 km/h turn). The integral stops while the relief valve is open in the direction of the
@@ -104,8 +105,8 @@ impl DriveSpec {
             bulk_modulus_pa: 1.0e9,
             leakage_m3_s_pa: 4.0e-11,
             max_pump_flow_m3_s: 200.0e-3 / 60.0,
-            speed_gain: 3.0,
-            speed_integral_per_s: 3.0,
+            speed_gain: 5.0,
+            speed_integral_per_s: 8.0,
             anti_spin_slip: 0.3,
             max_decel_m_s2: 1.5,
             anti_spin_response_s: 0.01,
@@ -184,6 +185,8 @@ pub struct DriveState {
     pub followed_m_s: Option<f64>,
     /// How far each motor's anti-spin valve is open (1 fully, 0 closed), tyre order.
     pub anti_spin_open: [f64; 6],
+    /// The pressure the load compensation acts on: the pressure through a low pass, Pa.
+    pub compensated_pa: f64,
 }
 
 impl Default for DriveState {
@@ -196,9 +199,15 @@ impl Default for DriveState {
             held: false,
             followed_m_s: None,
             anti_spin_open: [1.0; 6],
+            compensated_pa: 0.0,
         }
     }
 }
+
+/// The time constant of the low pass on the pressure the pump's load compensation acts on, s:
+/// the slope's load as the heading swings (seconds) is compensated, the oil column's ringing
+/// (a third of a second) is left to the leakage to damp.
+const LOAD_COMPENSATION_S: f64 = 0.5;
 
 /// The hydrostatic drive: its spec and its state.
 #[derive(Debug, Clone, PartialEq)]
@@ -264,7 +273,13 @@ impl HydrostaticDrive {
         let pump = match target_speed_m_s {
             Some(v) => {
                 let error = v - speed_m_s;
-                let compensation = s.leakage_m3_s_pa * self.state.pressure_pa;
+                // Compensating the pressure's slow part only: the leakage at the oil column's
+                // own frequency (about 3 Hz) is the drive's damping, and taking that away too
+                // left the pump and the machine's inertia an undamped pair.
+                let lag = dt_s / (LOAD_COMPENSATION_S + dt_s);
+                self.state.compensated_pa +=
+                    (self.state.pressure_pa - self.state.compensated_pa) * lag;
+                let compensation = s.leakage_m3_s_pa * self.state.compensated_pa;
                 let flow = |i: f64| {
                     per_speed * (v + s.speed_gain * error + s.speed_integral_per_s * i)
                         + compensation
@@ -308,6 +323,7 @@ impl HydrostaticDrive {
             held: self.state.held,
             followed_m_s: self.state.followed_m_s,
             anti_spin_open: self.state.anti_spin_open,
+            compensated_pa: self.state.compensated_pa,
         };
         let torque = self.torque_n_m();
         let reference = speed_m_s.abs().max(ANTI_SPIN_MIN_SPEED_M_S) / s.wheel_radius_m;
@@ -446,10 +462,11 @@ mod tests {
         let mut spins = [v / r; 6];
         spins[0] = 2.0 * v / r;
         let mut t = [0.0; 6];
-        for _ in 0..20 {
+        // Long enough for the valve's lag.
+        for _ in 0..100 {
             t = d.step(Some(2.5), v, &spins, DT);
         }
-        assert_eq!(t[0], 0.0, "{t:?}");
+        assert!(t[0].abs() < 1e-3 * t[1], "{t:?}");
         assert!(t[1] > 0.0 && t[1..].iter().all(|x| *x == t[1]), "{t:?}");
         // Just past the slip allowance it is throttled, not cut.
         spins[0] = (1.0 + 1.5 * d.spec().anti_spin_slip) * v / r;

@@ -11,9 +11,13 @@
 //!   `hill_hold_speed_m_s` with the drive at its relief (it cannot climb), or that rolls back
 //!   faster than that, is held on its brakes: each wheel at the angle where the hold began
 //!   (a stall is a machine slowing at the relief; one speeding up from a hold is starting).
-//!   They let go once the target asks the machine to move and the drive's torque carries what
-//!   they hold (their own torque, as the engine reports it, no longer holds the machine back
-//!   against rolling down): a hill start.
+//!   A hill start: asked to move, the pump pushes against them and they let go once they no
+//!   longer hold the machine back (their torque, as the engine reports it, has turned: the
+//!   drive carries the machine). A start fails when the drive sits at its relief for 0.5 s
+//!   without carrying it, or when a hold begins again within 2 s of letting go (the drive has
+//!   the pressure but not the grip, on wheels in the air or spinning); then, as when asked to
+//!   stand, the pump holds zero speed with the brakes instead of pushing against them, until
+//!   the target stops asking the machine to move.
 //! - **Released**.
 //!
 //! Applied, their torque builds with the first-order lag `brake_response_s`; released, they let
@@ -105,6 +109,9 @@ pub struct BrakeOrder {
     pub capacity_n_m: f64,
     /// The hold began this step: each wheel is to be held at its present angle.
     pub hold_started: bool,
+    /// Held and not starting (asked to stand, or a start that failed): the pump holds zero
+    /// speed with the brakes instead of pushing against them.
+    pub pump_holds: bool,
 }
 
 /// The brakes' state: what they were asked for and the torque they have reached.
@@ -116,7 +123,19 @@ pub struct ServiceBrakes {
     applied: f64,
     /// The speed of the last step, m/s.
     last_speed_m_s: f64,
+    /// How long since a hold last let go, s.
+    since_release_s: Option<f64>,
+    /// A failed start: held until the target no longer asks the machine to move.
+    latched: bool,
+    /// How long the drive has been at its relief while held and asked to move, s.
+    at_relief_s: f64,
 }
+
+/// A hill start whose drive has been at its relief this long without carrying the machine has
+/// failed, s.
+const STALL_AT_RELIEF_S: f64 = 0.5;
+/// A hold that begins again within this time of letting go is a failed start, s.
+const RESTART_S: f64 = 2.0;
 
 impl ServiceBrakes {
     /// Released brakes.
@@ -126,6 +145,9 @@ impl ServiceBrakes {
             mode: BrakeMode::Released,
             applied: 0.0,
             last_speed_m_s: 0.0,
+            since_release_s: None,
+            latched: false,
+            at_relief_s: 0.0,
         }
     }
 
@@ -136,6 +158,9 @@ impl ServiceBrakes {
             mode: BrakeMode::Parked,
             applied: 1.0,
             last_speed_m_s: 0.0,
+            since_release_s: None,
+            latched: false,
+            at_relief_s: 0.0,
         }
     }
 
@@ -157,8 +182,24 @@ impl ServiceBrakes {
             Some(target) => {
                 let v = sense.speed_m_s;
                 let wants_to_move = target > s.hold_speed_m_s;
-                let holding = before == BrakeMode::Holding
-                    && !(wants_to_move && sense.held_torque_n_m <= 0.0);
+                // A hill start: asked to move, the pump pushes against the brakes, which let go
+                // once they no longer hold the machine back (the drive carries it). A drive at
+                // its relief that still cannot carry it for STALL_AT_RELIEF_S has failed to
+                // start.
+                let carried = sense.held_torque_n_m <= 0.0;
+                if !wants_to_move {
+                    self.latched = false;
+                }
+                if before == BrakeMode::Holding && wants_to_move && sense.drive_at_relief {
+                    self.at_relief_s += dt_s;
+                    if self.at_relief_s >= STALL_AT_RELIEF_S {
+                        self.latched = true;
+                    }
+                } else {
+                    self.at_relief_s = 0.0;
+                }
+                let holding =
+                    before == BrakeMode::Holding && (self.latched || !(wants_to_move && carried));
                 // Slowing to a stop with all the drive can give (not a hill start: that
                 // speeds up from the hold).
                 let stalls = wants_to_move
@@ -182,6 +223,16 @@ impl ServiceBrakes {
                 }
             }
         };
+        // A hold that begins again soon after the last one let go is a start that failed (the
+        // drive has the pressure but not the grip): it stays until the target lets it.
+        let hold_started = mode == BrakeMode::Holding && before != BrakeMode::Holding;
+        if hold_started && self.since_release_s.is_some_and(|t| t < RESTART_S) {
+            self.latched = true;
+        }
+        self.since_release_s = match (before, mode) {
+            (BrakeMode::Holding, m) if m != BrakeMode::Holding => Some(0.0),
+            _ => self.since_release_s.map(|t| t + dt_s),
+        };
         if mode == BrakeMode::Released {
             self.applied = 0.0;
         } else {
@@ -189,10 +240,12 @@ impl ServiceBrakes {
         }
         self.mode = mode;
         self.last_speed_m_s = sense.speed_m_s;
+        let starting = sense.target_speed_m_s.is_some_and(|t| t > s.hold_speed_m_s);
         BrakeOrder {
             mode,
             capacity_n_m: self.applied * s.max_torque_n_m,
-            hold_started: mode == BrakeMode::Holding && before != BrakeMode::Holding,
+            hold_started,
+            pump_holds: mode == BrakeMode::Holding && (self.latched || !starting),
         }
     }
 }
@@ -277,13 +330,37 @@ mod tests {
         let o = b.step(&sense(Some(1.0), 0.04, true, 0.0), DT);
         assert_eq!(o.mode, BrakeMode::Holding);
         assert!(o.hold_started);
-        // Holding 1.4 kN·m against rolling back: held.
-        let o = b.step(&sense(Some(1.0), 0.0, true, 1400.0), DT);
+        // Holding 1.4 kN·m against rolling back, the drive pushing, not yet at its relief:
+        // held, the pump pushing.
+        let o = b.step(&sense(Some(1.0), 0.0, false, 1400.0), DT);
         assert_eq!(o.mode, BrakeMode::Holding);
-        assert!(!o.hold_started);
+        assert!(!o.hold_started && !o.pump_holds);
         // The drive now pulls harder than the slope: released.
-        let o = b.step(&sense(Some(1.0), 0.0, true, -50.0), DT);
+        let o = b.step(&sense(Some(1.0), 0.0, false, -50.0), DT);
         assert_eq!(o.mode, BrakeMode::Released);
+        // Stalling again within 2 s is a failed start: held, and it stays held although the
+        // drive could carry the load, until the target stops asking for speed.
+        b.step(&sense(Some(1.0), 0.03, true, 0.0), DT);
+        let o = b.step(&sense(Some(1.0), -0.06, true, 0.0), DT);
+        assert!(o.hold_started);
+        for _ in 0..1000 {
+            let o = b.step(&sense(Some(1.0), 0.0, false, -50.0), DT);
+            assert_eq!(o.mode, BrakeMode::Holding);
+            assert!(o.pump_holds);
+        }
+        b.step(&sense(Some(0.0), 0.0, false, -50.0), DT);
+        assert_eq!(
+            b.step(&sense(Some(1.0), 0.0, false, -50.0), DT).mode,
+            BrakeMode::Released
+        );
+        // A start at the relief that does not carry the machine for 0.5 s fails: latched.
+        let mut weak = ServiceBrakes::new(ServiceBrakeSpec::shipped());
+        weak.step(&sense(Some(1.0), -0.06, true, 0.0), DT);
+        for _ in 0..(0.5 / DT) as usize + 1 {
+            weak.step(&sense(Some(1.0), 0.0, true, 300.0), DT);
+        }
+        let o = weak.step(&sense(Some(1.0), 0.0, true, -10.0), DT);
+        assert!(o.mode == BrakeMode::Holding && o.pump_holds, "{o:?}");
     }
 
     #[test]

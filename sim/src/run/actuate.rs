@@ -157,7 +157,14 @@ impl World<'_> {
         } else {
             0.0
         };
-        let torques = self.drive.step(target_speed_m_s, speed, &spins, dt);
+        // Held and not starting, the pump holds zero speed with the brakes rather than push
+        // against them.
+        let pump_target = if order.pump_holds {
+            Some(0.0)
+        } else {
+            target_speed_m_s
+        };
+        let torques = self.drive.step(pump_target, speed, &spins, dt);
         inputs::set_wheel_torques(&mut self.physics, &self.vehicle, &torques);
         self.wheel_torques_n_m = torques;
         for t in Tyre::ALL {

@@ -284,7 +284,7 @@ mod tests {
         };
         assert!((d.cruise_from_s() - 6.5).abs() < 1e-12);
         // A speed too low for the whole acceleration: a triangle of jerk, smooth at both ends.
-        let (v, a, j) = (0.3, 1.5, 3.0);
+        let (v, a, j): (f64, f64, f64) = (0.3, 1.5, 3.0);
         let peak = (v * j).sqrt();
         let end = v / peak + peak / j;
         assert!((s_curve_speed(0.5 * end, v, a, j) - 0.5 * v).abs() < 1e-12);
