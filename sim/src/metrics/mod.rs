@@ -34,8 +34,8 @@ pub use hash::ResultHasher;
 pub use manoeuvre::{ManoeuvreDetector, TILT_RUN_ON_S, Watch, side_load_n};
 pub(crate) use summary::with_numeric_figures;
 pub use summary::{
-    DriveObservation, FIGURES, STALL_HELD_S, SaturationCount, SaturationCounts, Status, Summary,
-    figure, runaway_margin_m_s, slip_margin_m_s,
+    DriveObservation, FIGURES, SPIN_OUT_M_S, STALL_HELD_S, SaturationCount, SaturationCounts,
+    Status, Summary, figure, runaway_margin_m_s, slip_margin_m_s,
 };
 
 use crate::hydraulics::Saturation;
@@ -148,6 +148,10 @@ pub struct Sample {
     pub rear_frame: FrameSample,
     /// Forward speed, m/s.
     pub speed_m_s: f64,
+    /// The rear axle's speed across the rear frame's heading, in the ground plane, m/s: zero
+    /// while its tyres hold it (an articulated machine's rear axle runs along its own frame),
+    /// large once the machine slides sideways (spins out).
+    pub sideslip_m_s: f64,
     /// Waist yaw, positive front frame to the left.
     pub articulation_rad: f64,
     pub cylinders: [CylinderSample; 6],

@@ -106,11 +106,11 @@ pub struct Summary {
     /// lag at the turn). `None` for other manoeuvres.
     #[serde(default)]
     pub speed_given_up_m_s: Option<f64>,
-    /// The least forward speed from t = 0 until any rollover, m/s: below zero, the machine ran
-    /// backwards.
+    /// The least forward speed from t = 0 until any rollover or spin-out, m/s: below zero, the
+    /// machine ran backwards.
     #[serde(default)]
     pub min_speed_m_s: Option<f64>,
-    /// The most the speed exceeded its target until any rollover, m/s: the target the drive
+    /// The most the speed exceeded its target until any rollover or spin-out, m/s: the target the drive
     /// follows (the manoeuvre's after any controller's limit, falling no faster than the
     /// drive's deceleration limit).
     #[serde(default)]
@@ -130,6 +130,14 @@ pub struct Summary {
     pub wheel_spin_s: Option<f64>,
     #[serde(default)]
     pub wheel_slide_s: Option<f64>,
+    /// The largest speed at which the rear axle slid sideways until any rollover, m/s, and when
+    /// it first passed [`SPIN_OUT_M_S`]: the machine spun out (lost its tyres' lateral grip and
+    /// slid across the slope; its forward speed, along a frame turned across its path, then
+    /// means little).
+    #[serde(default)]
+    pub max_sideslip_m_s: Option<f64>,
+    #[serde(default)]
+    pub spin_out_time_s: Option<f64>,
     /// A drive_turn's largest |speed − target| from 1 s after it first reaches its speed
     /// until any rollover, m/s.
     #[serde(default)]
@@ -201,6 +209,8 @@ macro_rules! with_numeric_figures {
             runaway_time_s,
             wheel_spin_s,
             wheel_slide_s,
+            max_sideslip_m_s,
+            spin_out_time_s,
             max_speed_error_m_s,
             creep_m_s,
             final_wheel_torque_n_m,
@@ -253,11 +263,19 @@ pub fn slip_margin_m_s(ground_m_s: f64) -> f64 {
     (0.1 * ground_m_s.abs()).max(0.1)
 }
 
+/// A rear axle sliding sideways faster than this has spun out, m/s: while its tyres hold it
+/// runs along its frame (in the paper's turns read as km/h under 0.6 m/s of give at the end of
+/// the circle), and a machine that has lost them slides across the slope at metres a second
+/// (from 0.3 to 1 m/s within half a second, then on to 2-7 m/s).
+pub const SPIN_OUT_M_S: f64 = 1.0;
+
 /// What the drive did over one logged step, for [`Summary::observe_drive`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DriveObservation {
     pub time_s: f64,
     pub speed_m_s: f64,
+    /// The rear axle's sideways speed, m/s.
+    pub sideslip_m_s: f64,
     /// The speed target the drive follows; `None` parked.
     pub target_m_s: Option<f64>,
     /// How long the machine has been held on its brakes while commanded forward, s (0: not).
@@ -346,6 +364,8 @@ impl Summary {
             runaway_time_s: None,
             wheel_spin_s: None,
             wheel_slide_s: None,
+            max_sideslip_m_s: None,
+            spin_out_time_s: None,
             max_speed_error_m_s: None,
             creep_m_s: None,
             final_wheel_torque_n_m: None,
@@ -492,8 +512,17 @@ impl Summary {
         if self.rollover {
             return;
         }
-        track_least(d.speed_m_s, &mut self.min_speed_m_s);
-        if let Some(target) = d.target_m_s {
+        track_max(d.sideslip_m_s.abs(), &mut self.max_sideslip_m_s);
+        if d.sideslip_m_s.abs() > SPIN_OUT_M_S && self.spin_out_time_s.is_none() {
+            self.spin_out_time_s = Some(d.time_s);
+        }
+        // Once spun out the frame's forward speed, along a frame turned across the machine's
+        // path, no longer says how the drive holds the machine.
+        let spun = self.spin_out_time_s.is_some();
+        if !spun {
+            track_least(d.speed_m_s, &mut self.min_speed_m_s);
+        }
+        if let (false, Some(target)) = (spun, d.target_m_s) {
             let over = d.speed_m_s - target;
             track_max(over, &mut self.max_overspeed_m_s);
             if over > runaway_margin_m_s(target) && self.runaway_time_s.is_none() {
@@ -536,6 +565,7 @@ impl Summary {
             &mut self.runaway_time_s,
             &mut self.wheel_spin_s,
             &mut self.wheel_slide_s,
+            &mut self.spin_out_time_s,
         ] {
             round(t);
         }

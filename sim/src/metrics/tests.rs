@@ -62,6 +62,7 @@ pub(crate) fn box_sample(slope_rad: f64, accel: Vector3<f64>, load_n: [f64; 6]) 
         front_frame: frame,
         rear_frame: frame,
         speed_m_s: 0.0,
+        sideslip_m_s: 0.0,
         articulation_rad: 0.0,
         cylinders: [cylinder; 6],
         body_ground_contact: None,

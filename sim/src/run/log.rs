@@ -13,9 +13,9 @@ use std::path::Path;
 /// The time series' columns after the metrics: the targets, the speed the drive follows (the
 /// target slewed down at its deceleration limit; 0 parked), the drive's pressure, the service
 /// brakes (what they are asked for: 0 released, 1 retarding, 2 holding, 3 parked; the torque
-/// they have reached as a fraction of theirs), how many loaded wheels spin and slide, then the
-/// controller's signals.
-const TARGET_COLUMNS: [&str; 9] = [
+/// they have reached as a fraction of theirs), how many loaded wheels spin and slide, the rear
+/// axle's sideways speed, then the controller's signals.
+const TARGET_COLUMNS: [&str; 10] = [
     "target_speed_m_s",
     "drive_speed_m_s",
     "target_articulation_deg",
@@ -25,6 +25,7 @@ const TARGET_COLUMNS: [&str; 9] = [
     "brake_torque_fraction",
     "wheels_spinning",
     "wheels_sliding",
+    "sideslip_m_s",
 ];
 
 /// Create the time series with the targets' and `controller`'s columns.
@@ -65,6 +66,7 @@ pub(super) fn tick(
         brakes.applied_fraction(),
         count(&drive.spinning),
         count(&drive.sliding),
+        sample.sideslip_m_s,
     ];
     extra.extend(state.controller.signal_values());
     state.log.write(&outcome.metrics, &extra)?;
@@ -158,6 +160,7 @@ fn observe_actuators(
     let drive = crate::metrics::DriveObservation {
         time_s: t,
         speed_m_s: sample.speed_m_s,
+        sideslip_m_s: sample.sideslip_m_s,
         target_m_s: state.world.drive.state().followed_m_s,
         held_forward_s: state.world.held_forward_s,
         spinning: std::array::from_fn(|i| loaded(i) && slip(i) > margin(i)),

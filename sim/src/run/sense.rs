@@ -67,10 +67,29 @@ pub fn take(world: &World<'_>, time_s: f64) -> Sample {
         front_frame: frame(BodyId::FrontFrame),
         rear_frame: frame(BodyId::RearFrame),
         speed_m_s: world.speed_m_s(),
+        sideslip_m_s: sideslip_m_s(world, &n),
         articulation_rad: world.joints.articulation_rad,
         cylinders,
         body_ground_contact: touching,
     }
+}
+
+/// The rear axle's speed across the rear frame's heading in the ground plane (normal `n`):
+/// the mean of the two rear wheels' centres.
+fn sideslip_m_s(world: &World<'_>, n: &Vector3<f64>) -> f64 {
+    let rear = world.pose(BodyId::RearFrame);
+    let left = rear.rotation * Vector3::y();
+    let across = (left - n * n.dot(&left))
+        .try_normalize(1e-9)
+        .unwrap_or(left);
+    let rear_wheels = Tyre::ALL
+        .iter()
+        .filter(|t| t.mount == chassis_model::WheelMount::RearLeg);
+    let (sum, count) = rear_wheels.fold((0.0, 0.0), |(s, c), t| {
+        let (v, _) = readout::body_velocity(&world.physics, &world.vehicle, BodyId::Wheel(*t));
+        (s + v.dot(&across), c + 1.0)
+    });
+    sum / count
 }
 
 fn frame_state(attitude: &crate::metrics::Attitude, frame: &FrameSample) -> FrameState {

@@ -166,7 +166,7 @@ fn motion(rows: &mut Rows, summary: &Summary) {
 }
 
 /// What the drive and the brakes did: the least speed (below zero, the machine ran backwards),
-/// a stall held on the brakes, a runaway past the target, the time wheels spun or slid, and a
+/// a spin-out, a stall held on the brakes, a runaway past the target, the time wheels spun or slid, and a
 /// park's creep.
 fn drive(rows: &mut Rows, summary: &Summary) {
     if let Some(v) = summary.min_speed_m_s {
@@ -174,10 +174,17 @@ fn drive(rows: &mut Rows, summary: &Summary) {
         if let Some(over) = summary.max_overspeed_m_s.filter(|o| *o > 0.0) {
             let _ = write!(text, ", {over:.2} m/s over its target at most");
         }
-        if v < 0.0 {
+        // A standing machine rocks by a few mm/s on its tyres: that is not running backwards.
+        if v < -0.01 {
             text.push_str(" (below zero: it ran backwards)");
         }
         rows.row("forward speed", text);
+    }
+    if let (Some(t), Some(v)) = (summary.spin_out_time_s, summary.max_sideslip_m_s) {
+        rows.row(
+            "spun out",
+            format!("at {t:.2} s: the rear axle slid sideways, at up to {v:.1} m/s"),
+        );
     }
     match (summary.stalled_time_s, summary.runaway_time_s) {
         (None, None) => {}

@@ -137,20 +137,29 @@ fn a_stall_a_runaway_spinning_and_sliding_wheels_and_a_slide_on_the_brakes_are_r
     let (scenario, chassis) = default_run();
     let mut s = Summary::new();
     s.complete();
-    s.min_speed_m_s = Some(-0.004);
+    s.min_speed_m_s = Some(-0.42);
     s.max_overspeed_m_s = Some(0.31);
     s.stalled_time_s = Some(9.5);
     s.runaway_time_s = Some(12.25);
     s.wheel_spin_s = Some(5.45);
     s.wheel_slide_s = Some(2.38);
+    s.spin_out_time_s = Some(11.37);
+    s.max_sideslip_m_s = Some(4.62);
     let text = describe(&s, &context(&scenario, &chassis));
     for line in [
-        "forward speed            -0.00 m/s least, 0.31 m/s over its target at most (below zero: it ran backwards)",
+        "spun out                 at 11.37 s: the rear axle slid sideways, at up to 4.6 m/s",
+        "forward speed            -0.42 m/s least, 0.31 m/s over its target at most (below zero: it ran backwards)",
         "drive                    stalled at 9.50 s, held on its brakes; ran away at 12.25 s",
         "wheels spun, slid        5.45 s, 2.38 s",
     ] {
         assert!(text.contains(line), "{line}\n{text}");
     }
+    s.min_speed_m_s = Some(-0.004);
+    let text = describe(&s, &context(&scenario, &chassis));
+    assert!(
+        !text.contains("ran backwards"),
+        "a machine rocking at a standstill: {text}"
+    );
     s.creep_m_s = Some(3.63);
     let text = describe(&s, &context(&scenario, &chassis));
     assert!(
