@@ -7,7 +7,7 @@
 //! loads and the load it hangs on the front group at W; the front group stands on its bogies'
 //! forward and rear tyres and carries that load at W, so the moments about W give the split
 //! between them. Where the front group's resultant lies behind the bogies' hinges, the forward
-//! tyres carry less than the rear ones (`forest_6wl_uneven.toml`: 678 N against 2 684 N); the
+//! tyres carry less than the rear ones (`forest_6wl_uneven.toml`: 718 N against 2 634 N); the
 //! shipped chassis has its frames' CMs placed so that every tyre carries m·g/6.
 //!
 //! A machine parked on its brakes is statically indeterminate instead: friction can hold any
