@@ -284,13 +284,16 @@ impl HydrostaticDrive {
                     per_speed * (v + s.speed_gain * error + s.speed_integral_per_s * i)
                         + compensation
                 };
-                // Commanded forward, the pump's swashplate stays on the forward side: it can
-                // fall to zero flow (the motors then brake against it) but never drives the
-                // machine backwards, whatever its integral says.
+                // Commanded forward, the pump never drives the machine backwards, whatever its
+                // integral says: its flow falls no lower than what the motors leak at the
+                // present pressure braking them (standing on a descent, that little reverse flow is
+                // what holds the machine still; at zero flow the leakage let it roll down at
+                // 0.4 m/s).
+                let leak = s.leakage_m3_s_pa * self.state.pressure_pa;
                 let (lo, hi) = if v >= 0.0 {
-                    (0.0, s.max_pump_flow_m3_s)
+                    (leak.min(0.0), s.max_pump_flow_m3_s)
                 } else {
-                    (-s.max_pump_flow_m3_s, 0.0)
+                    (-s.max_pump_flow_m3_s, leak.max(0.0))
                 };
                 let next = integral + error * dt_s;
                 // Anti-windup: the integral grows only while the pump has flow to give for it,
