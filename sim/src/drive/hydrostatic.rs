@@ -48,6 +48,7 @@
 //! assert!(torques.iter().all(|&t| t > 0.0));
 //! ```
 
+use super::lag_fraction;
 use serde::{Deserialize, Serialize};
 
 /// The fixed description of the drive.
@@ -276,7 +277,7 @@ impl HydrostaticDrive {
                 // Compensating the pressure's slow part only: the leakage at the oil column's
                 // own frequency (about 3 Hz) is the drive's damping, and taking that away too
                 // left the pump and the machine's inertia an undamped pair.
-                let lag = dt_s / (LOAD_COMPENSATION_S + dt_s);
+                let lag = lag_fraction(dt_s, LOAD_COMPENSATION_S);
                 self.state.compensated_pa +=
                     (self.state.pressure_pa - self.state.compensated_pa) * lag;
                 let compensation = s.leakage_m3_s_pa * self.state.compensated_pa;
@@ -332,11 +333,7 @@ impl HydrostaticDrive {
         let reference = speed_m_s.abs().max(ANTI_SPIN_MIN_SPEED_M_S) / s.wheel_radius_m;
         let band = s.anti_spin_slip * reference;
         let rolling = speed_m_s / s.wheel_radius_m;
-        let follow = if s.anti_spin_response_s > 0.0 {
-            dt_s / (s.anti_spin_response_s + dt_s)
-        } else {
-            1.0
-        };
+        let follow = lag_fraction(dt_s, s.anti_spin_response_s);
         let mut out = [0.0; 6];
         for (i, &w) in wheel_rad_s.iter().enumerate() {
             // How far the wheel has left the machine's speed in the direction this torque

@@ -32,6 +32,8 @@
 //! assert_eq!(order.mode, BrakeMode::Holding);
 //! ```
 
+use super::lag_fraction;
+
 /// The service brakes' assumed values (the chassis file's `[wheel]` and `[drive]`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ServiceBrakeSpec {
@@ -129,6 +131,8 @@ pub struct ServiceBrakes {
     latched: bool,
     /// How long the drive has been at its relief while held and asked to move, s.
     at_relief_s: f64,
+    /// How long the machine has been held while commanded forward, s.
+    held_forward_s: f64,
 }
 
 /// A hill start whose drive has been at its relief this long without carrying the machine has
@@ -148,6 +152,7 @@ impl ServiceBrakes {
             since_release_s: None,
             latched: false,
             at_relief_s: 0.0,
+            held_forward_s: 0.0,
         }
     }
 
@@ -161,6 +166,7 @@ impl ServiceBrakes {
             since_release_s: None,
             latched: false,
             at_relief_s: 0.0,
+            held_forward_s: 0.0,
         }
     }
 
@@ -171,6 +177,12 @@ impl ServiceBrakes {
     /// The torque reached, as a fraction of the brakes' whole torque.
     pub fn applied_fraction(&self) -> f64 {
         self.applied
+    }
+
+    /// How long the machine has been held on its brakes while commanded forward, s (0 when
+    /// it is not).
+    pub fn held_forward_s(&self) -> f64 {
+        self.held_forward_s
     }
 
     /// One step: what is asked of the brakes, and the torque they reach.
@@ -240,6 +252,12 @@ impl ServiceBrakes {
         }
         self.mode = mode;
         self.last_speed_m_s = sense.speed_m_s;
+        let forward = sense.target_speed_m_s.is_some_and(|v| v > 0.0);
+        self.held_forward_s = if mode == BrakeMode::Holding && forward {
+            self.held_forward_s + dt_s
+        } else {
+            0.0
+        };
         let starting = sense.target_speed_m_s.is_some_and(|t| t > s.hold_speed_m_s);
         BrakeOrder {
             mode,
@@ -247,16 +265,6 @@ impl ServiceBrakes {
             hold_started,
             pump_holds: mode == BrakeMode::Holding && (self.latched || !starting),
         }
-    }
-}
-
-/// The fraction of the way a first-order lag of time constant `tau_s` moves in `dt_s` (all of
-/// it without a lag).
-fn lag_fraction(dt_s: f64, tau_s: f64) -> f64 {
-    if tau_s > 0.0 {
-        dt_s / (tau_s + dt_s)
-    } else {
-        1.0
     }
 }
 

@@ -135,10 +135,7 @@ impl World<'_> {
             Tyre::ALL.map(|t| readout::wheel_spin_rate_rad_s(&self.physics, &self.vehicle, t));
         let speed = self.speed_m_s();
         let target_speed_m_s = self.drive.follow(target_speed_m_s, speed, dt);
-        let held_torque_n_m = Tyre::ALL
-            .iter()
-            .map(|&t| readout::brake_torque_n_m(&self.physics, &self.vehicle, t))
-            .sum();
+        let held_torque_n_m = self.brake_torque_n_m();
         let order = self.service_brakes.step(
             &BrakeSense {
                 target_speed_m_s,
@@ -149,14 +146,7 @@ impl World<'_> {
             },
             dt,
         );
-        let held = order.mode == BrakeMode::Holding;
-        self.drive.set_held(held);
-        let forward = target_speed_m_s.is_some_and(|v| v > 0.0);
-        self.held_forward_s = if held && forward {
-            self.held_forward_s + dt
-        } else {
-            0.0
-        };
+        self.drive.set_held(order.mode == BrakeMode::Holding);
         // Held and not starting, the pump holds zero speed with the brakes rather than push
         // against them.
         let pump_target = if order.pump_holds {

@@ -151,24 +151,18 @@ fn observe_actuators(
         _ => (false, false),
     };
     let world = &state.world;
-    let brakes: f64 = chassis_model::Tyre::ALL
-        .iter()
-        .map(|&tyre| {
-            crate::vehicle::readout::brake_torque_n_m(&world.physics, &world.vehicle, tyre)
-        })
-        .sum();
     let drive = crate::metrics::DriveObservation {
         time_s: t,
         speed_m_s: sample.speed_m_s,
         sideslip_m_s: sample.sideslip_m_s,
         target_m_s: state.world.drive.state().followed_m_s,
-        held_forward_s: state.world.held_forward_s,
+        held_forward_s: state.world.service_brakes.held_forward_s(),
         spinning: std::array::from_fn(|i| loaded(i) && slip(i) > margin(i)),
         sliding: std::array::from_fn(|i| loaded(i) && slip(i) < -margin(i)),
         speed_settled,
         parked_manoeuvre,
         cm_m: sample.whole.cm_m.coords,
-        wheel_torque_n_m: brakes + world.wheel_torques_n_m.iter().sum::<f64>(),
+        wheel_torque_n_m: world.brake_torque_n_m() + world.wheel_torques_n_m.iter().sum::<f64>(),
     };
     state
         .metrics

@@ -40,8 +40,6 @@ pub struct World<'a> {
     pub(super) brakes: [Brake; 6],
     /// When the brakes join the drive: parked, retarding, holding (hill-hold) or released.
     pub service_brakes: ServiceBrakes,
-    /// How long the machine has been held on its brakes while commanded forward, s.
-    pub held_forward_s: f64,
     /// The drive's torque on each wheel in the last step, N·m, positive forward.
     pub wheel_torques_n_m: [f64; 6],
     /// The steering geometry at the assembly pose, for the path curvature the controller sees.
@@ -115,7 +113,6 @@ impl<'a> World<'a> {
             accel_filter_hz: scenario.rollover.accel_filter_hz,
             brakes: [Brake::Holding(0.0); 6],
             service_brakes: ServiceBrakes::applied(ServiceBrakeSpec::from_chassis(chassis)),
-            held_forward_s: 0.0,
             wheel_torques_n_m: [0.0; 6],
             axles,
             heading_rad,
@@ -138,6 +135,15 @@ impl<'a> World<'a> {
             let s = self.cylinders[id.index()].spec();
             (s.min_length_m, s.max_length_m)
         })
+    }
+
+    /// The torque the six brakes held on their wheels over the last step, N·m, positive
+    /// holding the machine back from rolling backwards.
+    pub fn brake_torque_n_m(&self) -> f64 {
+        Tyre::ALL
+            .iter()
+            .map(|&t| readout::brake_torque_n_m(&self.physics, &self.vehicle, t))
+            .sum()
     }
 
     /// The machine's forward speed, m/s: the rear frame's velocity along its own x.

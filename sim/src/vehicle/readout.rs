@@ -129,12 +129,18 @@ pub fn wheel_load_n(world: &PhysicsWorld, collider: ColliderHandle) -> f64 {
         / dt
 }
 
+/// What turns a joint row's impulse, as the engine writes it back after the last of a step's
+/// substeps, into the torque it stood for, 1/s: the substeps per step over the step.
+fn impulse_to_torque(world: &PhysicsWorld) -> f64 {
+    let p = &world.integration_parameters;
+    p.num_solver_iterations as f64 / f64::from(p.dt)
+}
+
 /// The torques a leg's hinge passed to the leg about its swing axis over the last step, N·m,
 /// positive swinging it down, from the engine's impulses: the cylinder's oil spring (the
 /// hinge's motor) and its stroke ends' stops (the hinge's limits), in that order.
 pub fn hinge_torques_n_m(world: &PhysicsWorld, vehicle: &Vehicle, id: CylinderId) -> (f64, f64) {
-    let p = &world.integration_parameters;
-    let per_step = p.num_solver_iterations as f64 / f64::from(p.dt);
+    let per_step = impulse_to_torque(world);
     world
         .impulse_joints
         .get(vehicle.hinges[id.index()])
@@ -149,8 +155,7 @@ pub fn hinge_torques_n_m(world: &PhysicsWorld, vehicle: &Vehicle, id: CylinderId
 /// The torque a wheel's brake passed to the wheel about its axle over the last step, N·m,
 /// positive turning it forward (0 with the brake released), from the engine's impulses.
 pub fn brake_torque_n_m(world: &PhysicsWorld, vehicle: &Vehicle, tyre: chassis_model::Tyre) -> f64 {
-    let p = &world.integration_parameters;
-    let per_step = p.num_solver_iterations as f64 / f64::from(p.dt);
+    let per_step = impulse_to_torque(world);
     world
         .impulse_joints
         .get(vehicle.wheels[tyre.index()])
