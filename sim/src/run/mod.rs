@@ -52,7 +52,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 pub use failure::Divergence;
-pub use observe::{LogTick, NoObserver, ObserverError, RunObserver, RunStart};
+pub use observe::{Both, LogTick, NoObserver, ObserverError, RunObserver, RunStart};
 pub use prepare::{PrepareError, Prepared, load_chassis, prepare};
 pub use world::World;
 

@@ -91,3 +91,22 @@ impl RunObserver for NoObserver {
         Ok(())
     }
 }
+
+/// Two observers told the same, the first before the second (a recorder and a caller's own).
+#[allow(missing_debug_implementations)] // observers need not be Debug
+pub struct Both<'a>(pub &'a mut dyn RunObserver, pub &'a mut dyn RunObserver);
+
+impl RunObserver for Both<'_> {
+    fn on_start(&mut self, start: &RunStart<'_>) -> Result<(), ObserverError> {
+        self.0.on_start(start)?;
+        self.1.on_start(start)
+    }
+    fn on_log_tick(&mut self, tick: &LogTick<'_>) -> Result<(), ObserverError> {
+        self.0.on_log_tick(tick)?;
+        self.1.on_log_tick(tick)
+    }
+    fn on_finish(&mut self, summary: &Summary) -> Result<(), ObserverError> {
+        self.0.on_finish(summary)?;
+        self.1.on_finish(summary)
+    }
+}

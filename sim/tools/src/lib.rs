@@ -9,6 +9,8 @@
 //!   case records, in shards and merged; the results table, the summary and the stability map;
 //! - [`tune`]: the candidates of a finished sweep (the values of its gain axes) ranked over
 //!   its training cases: fewest rollovers, the largest least index, the least speed given up;
+//! - [`inspect`]: the machine at one pose (kinematics, standing, level-ground loads) and the
+//!   paper's quasi-static analysis, as plain data;
 //! - [`paper`]: the paper's cases run and compared with the paper, in markdown with plots;
 //! - [`progress`]: a bar on a terminal, a line per finished item in a log;
 //! - [`shipped`]: the scenarios and assets embedded in the binary, addressable by name;
@@ -27,6 +29,7 @@
 
 pub mod batch;
 pub mod check;
+pub mod inspect;
 pub mod paper;
 pub mod plot;
 pub mod progress;

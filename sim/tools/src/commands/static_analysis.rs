@@ -1,12 +1,10 @@
 //! `chassis-sim static`: the paper's section 3 analysis for a chassis.
 
-use anyhow::bail;
-use chassis_model::steering::{SideSlope, StaticRow, TurnDirection, static_analysis};
+use chassis_model::steering::{StaticRow, TurnDirection};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-/// The paper's own quasi-static bound for its chassis (section 3).
-const PAPER_BOUND_M_S: f64 = 8.3;
+use sim_tools::inspect::statics::PAPER_BOUND_M_S;
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -35,55 +33,27 @@ pub enum TurnArg {
     Downhill,
 }
 
-fn angles(max_deg: f64) -> Vec<f64> {
-    let mut v: Vec<f64> = (0..)
-        .map(|k| 5.0 * k as f64)
-        .take_while(|a| *a < max_deg - 1e-9)
-        .collect();
-    v.push(max_deg);
-    v
-}
-
 fn speed(v: Option<f64>) -> String {
     v.map_or_else(|| "-".to_string(), |v| format!("{v:.2}"))
 }
 
 pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
     let chassis = super::load_chassis(args.chassis.as_deref())?;
-    if !(0.0..=45.0).contains(&args.slope_deg) {
-        bail!("--slope-deg: {} must lie within 0..45°", args.slope_deg);
-    }
-    let (lo, hi) = chassis.waist_axes()[0].range_deg();
-    if !(0.0..=hi.min(-lo)).contains(&args.articulation_deg) {
-        bail!(
-            "--articulation-deg: {} must lie within 0..{}° (the waist's steering limit)",
-            args.articulation_deg,
-            hi.min(-lo)
-        );
-    }
-    let slope = SideSlope {
-        slope_rad: args.slope_deg.to_radians(),
-        uphill: args.uphill.into(),
-        gravity_m_s2: chassis_model::GRAVITY_M_S2,
-    };
     let turn = match args.turn {
         TurnArg::Uphill => TurnDirection::Uphill,
         TurnArg::Downhill => TurnDirection::Downhill,
     };
-    let rows = static_analysis(&chassis, &slope, turn, &angles(args.articulation_deg));
+    let s = sim_tools::inspect::statics::analyse(
+        chassis,
+        args.slope_deg,
+        args.articulation_deg,
+        args.uphill.into(),
+        turn,
+    )?;
     if args.json {
-        outln!(
-            "{}",
-            serde_json::to_string_pretty(&serde_json::json!({
-                "chassis": chassis.source(),
-                "slope_deg": args.slope_deg,
-                "uphill": slope.uphill.name(),
-                "rows": rows,
-                "paper_bound_m_s": PAPER_BOUND_M_S,
-            }))?
-        );
+        outln!("{}", serde_json::to_string_pretty(&s.json())?);
     } else {
-        print_table(&chassis, args, &rows)?;
+        print_table(&s.chassis, args, &s.rows)?;
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -236,7 +236,7 @@ fn manoeuvre_figures(rows: &mut Rows, summary: &Summary) {
     }
 }
 
-/// How fast the run went and the files it wrote.
+/// How fast the run went and the files it wrote (none: a run kept in memory).
 fn run_figures(rows: &mut Rows, summary: &Summary, files: &[PathBuf]) {
     if let (Some(rt), Some(sps)) = (summary.realtime_factor, summary.steps_per_s) {
         rows.row(
@@ -247,8 +247,10 @@ fn run_figures(rows: &mut Rows, summary: &Summary, files: &[PathBuf]) {
             ),
         );
     }
-    let files: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
-    rows.row("files", files.join(", "));
+    if !files.is_empty() {
+        let files: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
+        rows.row("files", files.join(", "));
+    }
 }
 
 /// The first line: the run's outcome and its cause.

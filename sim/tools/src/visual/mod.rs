@@ -134,6 +134,16 @@ pub fn run_recorded(
     out_dir: &Path,
     targets: &Targets,
 ) -> Result<Summary, RecordedRunError> {
+    run_recorded_with(prepared, out_dir, targets, &mut sim::run::NoObserver)
+}
+
+/// [`run_recorded`], telling `also` what the recorder is told, after it.
+pub fn run_recorded_with(
+    prepared: Prepared,
+    out_dir: &Path,
+    targets: &Targets,
+    also: &mut dyn sim::run::RunObserver,
+) -> Result<Summary, RecordedRunError> {
     let id = recording_id(&prepared.scenario, &prepared.chassis);
     let folder = prepared.output_folder(out_dir)?;
     // A recording saved into the output folder is part of the run's set: written into the
@@ -143,7 +153,7 @@ pub fn run_recorded(
         targets.rrd = Some(folder.path().join(inside));
     }
     let mut recorder = Recorder::open(&targets, &id).map_err(RecordedRunError::Open)?;
-    let summary = prepared.run_in(&folder, &mut recorder)?;
+    let summary = prepared.run_in(&folder, &mut sim::run::Both(&mut recorder, also))?;
     recorder.close().map_err(RecordedRunError::Close)?;
     folder.commit().map_err(RunError::from)?;
     Ok(summary)
