@@ -1,0 +1,31 @@
+"""Sweeps and the regression harness from Python, against the command line's files."""
+
+import json
+
+import pytest
+
+import chassis_sim
+
+
+def test_a_sweep_is_its_results_table(cli, tmp_path):
+    df = chassis_sim.sweep("sweeps/smoke_short_turns.sweep.toml", tmp_path / "py", jobs=2,
+                           progress=False)
+    done = cli("sweep", "sweeps/smoke_short_turns.sweep.toml", "--out", tmp_path / "cli",
+               "--jobs", "2", "--quiet", cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    assert (tmp_path / "py" / "results.csv").read_bytes() == \
+        (tmp_path / "cli" / "results.csv").read_bytes()
+    assert len(df) >= 2 and "result_hash" in df.columns
+    assert (tmp_path / "py" / "map.png").stat().st_size > 0
+
+
+def test_check_returns_each_scenario_as_check_json_has_it(cli, tmp_path):
+    results = chassis_sim.check(["validation/park_30deg", "validation/tilt_table_straight"],
+                                report=tmp_path / "report")
+    assert [r["name"] for r in results] == [
+        json.loads((tmp_path / "report" / "check.json").read_text())["scenarios"][i]["name"]
+        for i in range(2)]
+    assert [r["verdict"] for r in results] == ["pass", "pass"], results
+    assert all(r["kind"] == "validation" and r["checks"] for r in results)
+    with pytest.raises(chassis_sim.InputError):
+        chassis_sim.check(["validation/no_such_scenario"])
