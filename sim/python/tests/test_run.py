@@ -31,6 +31,13 @@ def test_the_paper_case_prints_the_command_lines_verdict_and_hash(cli, tmp_path)
     assert r.verdict.splitlines()[1].startswith("ROLLED OVER at 14.66 s")
     summary = __import__("json").loads((tmp_path / "cli" / "summary.json").read_text())
     assert r.result_hash == summary["result_hash"]
+    # The summary is summary.json: its keys in order, and its values but the wall clock's.
+    written = __import__("json").loads((tmp_path / "py" / "summary.json").read_text())
+    assert r.summary == written
+    assert list(r.summary) == list(summary)
+    clock = {"steps_per_s", "realtime_factor", "wall_time_s"}
+    assert {k: v for k, v in r.summary.items() if k not in clock} == \
+        {k: v for k, v in summary.items() if k not in clock}
     # Kept in memory only: the same verdict without the files line.
     m = chassis_sim.run(SCENARIO)
     assert m.out is None and m.result_hash == r.result_hash
