@@ -4,9 +4,14 @@
 use crate::errors;
 use pyo3::prelude::*;
 use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Duration;
 
 /// A sweep into `out` (resumed if it holds an interrupted one). Returns `results.csv`'s path
-/// and the files written.
+/// and the files written. Ctrl-C starts no further case: the running ones finish, the tables
+/// and the map are written from what is recorded, and `KeyboardInterrupt` is raised; the same
+/// call again goes on from there.
 #[pyfunction]
 #[pyo3(signature = (file, out, *, jobs=None, progress=true))]
 pub fn sweep(
@@ -16,8 +21,8 @@ pub fn sweep(
     jobs: Option<usize>,
     progress: bool,
 ) -> PyResult<(PathBuf, Vec<PathBuf>)> {
-    let ran = py.detach(|| -> Result<_, (bool, anyhow::Error)> {
-        let input = |e: anyhow::Error| (true, e);
+    let ran = py.detach(|| -> Result<_, Failure> {
+        let input = |e: anyhow::Error| Failure::Input(e);
         let path = sim_tools::shipped::resolve(&file).map_err(|e| input(e.into()))?;
         let sweep = sim_tools::sweep::Sweep::load(&path).map_err(|e| input(e.into()))?;
         let mut opts = sim_tools::sweep::Options::new(&out);
@@ -30,7 +35,28 @@ pub fn sweep(
         if !progress {
             opts.progress = sim_tools::sweep::Progress::Quiet;
         }
-        let r = sim_tools::sweep::run(&sweep, &opts).map_err(|e| (false, e.into()))?;
+        let stop = Arc::new(AtomicBool::new(false));
+        opts.stop = Some(stop.clone());
+        let mut interrupted = None;
+        let done = std::thread::scope(|scope| {
+            let worker = scope.spawn(|| sim_tools::sweep::run(&sweep, &opts));
+            while !worker.is_finished() {
+                std::thread::sleep(Duration::from_millis(50));
+                if interrupted.is_none()
+                    && let Err(e) = Python::attach(|py| py.check_signals())
+                {
+                    stop.store(true, Ordering::Relaxed);
+                    interrupted = Some(e);
+                }
+            }
+            worker.join()
+        });
+        let r = done
+            .map_err(|_| Failure::Run(anyhow::anyhow!("the sweep's thread panicked")))?
+            .map_err(|e| Failure::Run(e.into()))?;
+        if let Some(e) = interrupted {
+            return Err(Failure::Interrupted(e));
+        }
         if let Some((id, why)) = &r.first_error
             && r.recorded_errors == r.selected
         {
@@ -43,13 +69,22 @@ pub fn sweep(
     });
     match ran {
         Ok(files) => Ok((out.join("results.csv"), files)),
-        Err((true, e)) => Err(errors::input_error(py, &e)),
-        Err((false, e)) => Err(errors::run_error(py, &e)),
+        Err(Failure::Input(e)) => Err(errors::input_error(py, &e)),
+        Err(Failure::Run(e)) => Err(errors::run_error(py, &e)),
+        Err(Failure::Interrupted(e)) => Err(e),
     }
 }
 
+/// Why a batch did not give its results.
+enum Failure {
+    Input(anyhow::Error),
+    Run(anyhow::Error),
+    Interrupted(PyErr),
+}
+
 /// The regression harness over `paths` (files, folders or shipped names); the reports
-/// (`check.json`, `check.xml`, the runs) into `report`. Returns `check.json`'s text.
+/// (`check.json`, `check.xml`, the runs) into `report`. Returns `check.json`'s text. Not
+/// interrupted midway: Ctrl-C is seen when it ends.
 #[pyfunction]
 #[pyo3(signature = (paths, report, *, jobs=None, progress=false))]
 pub fn check(
@@ -59,8 +94,8 @@ pub fn check(
     jobs: Option<usize>,
     progress: bool,
 ) -> PyResult<String> {
-    let ran = py.detach(|| -> Result<String, (bool, anyhow::Error)> {
-        let input = |e: anyhow::Error| (true, e);
+    let ran = py.detach(|| -> Result<String, Failure> {
+        let input = |e: anyhow::Error| Failure::Input(e);
         let resolved = paths
             .iter()
             .map(|p| sim_tools::shipped::resolve(p))
@@ -78,14 +113,15 @@ pub fn check(
         if progress {
             opts.progress = sim_tools::progress::Progress::Auto;
         }
-        let run = |e: anyhow::Error| (false, e);
+        let run = |e: anyhow::Error| Failure::Run(e);
         let outcome = sim_tools::check::run_all(&scenarios, &opts).map_err(|e| run(e.into()))?;
         sim_tools::check::write_reports(&outcome, &report).map_err(|e| run(e.into()))?;
         serde_json::to_string(&outcome).map_err(|e| run(e.into()))
     });
     match ran {
         Ok(json) => Ok(json),
-        Err((true, e)) => Err(errors::input_error(py, &e)),
-        Err((false, e)) => Err(errors::run_error(py, &e)),
+        Err(Failure::Input(e)) => Err(errors::input_error(py, &e)),
+        Err(Failure::Run(e)) => Err(errors::run_error(py, &e)),
+        Err(Failure::Interrupted(e)) => Err(e),
     }
 }

@@ -29,3 +29,25 @@ def test_check_returns_each_scenario_as_check_json_has_it(cli, tmp_path):
     assert all(r["kind"] == "validation" and r["checks"] for r in results)
     with pytest.raises(chassis_sim.InputError):
         chassis_sim.check(["validation/no_such_scenario"])
+
+
+def test_ctrl_c_stops_a_sweep_between_cases_and_the_same_call_goes_on(cli, tmp_path):
+    import _thread
+    import threading
+
+    sweep = "sweeps/smoke_short_turns.sweep.toml"
+    timer = threading.Timer(1.0, _thread.interrupt_main)
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            chassis_sim.sweep(sweep, tmp_path / "py", jobs=1, progress=False)
+    finally:
+        timer.cancel()
+    partial = list((tmp_path / "py" / "cases").glob("*.json"))
+    assert 0 < len(partial) < 12, len(partial)
+    df = chassis_sim.sweep(sweep, tmp_path / "py", jobs=1, progress=False)
+    assert len(df) == 12
+    done = cli("sweep", sweep, "--out", tmp_path / "cli", "--jobs", "2", "--quiet", cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    assert (tmp_path / "py" / "results.csv").read_bytes() == \
+        (tmp_path / "cli" / "results.csv").read_bytes()

@@ -184,6 +184,50 @@ fn an_interrupted_sweep_resumes_without_rerunning_finished_cases() {
 }
 
 #[test]
+fn a_sweep_told_to_stop_starts_no_further_case_and_goes_on_when_run_again() {
+    use std::sync::Arc;
+    use std::sync::atomic::{AtomicBool, Ordering};
+    let dir = scratch("stop");
+    let sweep = sweep_file(&dir);
+    let out = dir.join("out");
+
+    // The flag set soon after the second case is recorded, on one thread: the case running
+    // then finishes, and none starts after it.
+    let mut stopped = options(&out, 1);
+    let stop = Arc::new(AtomicBool::new(false));
+    stopped.stop = Some(stop.clone());
+    let watch = {
+        let (stop, out) = (stop.clone(), out.clone());
+        std::thread::spawn(move || {
+            let recorded = || {
+                (0..8)
+                    .filter(|&id| sweep::record_path(&out, id).exists())
+                    .count()
+            };
+            while recorded() < 2 {
+                std::thread::sleep(std::time::Duration::from_millis(2));
+            }
+            stop.store(true, Ordering::Relaxed);
+        })
+    };
+    let r = sweep::run(&sweep, &stopped).expect("stopped part");
+    watch.join().expect("the watching thread");
+    assert!(r.ran >= 2 && r.ran < 8, "ran {} of 8", r.ran);
+    assert_eq!(r.ran + r.left, 8);
+
+    let r2 = sweep::run(&sweep, &options(&out, 2)).expect("resumed");
+    assert_eq!((r2.skipped, r2.ran, r2.left), (r.ran, 8 - r.ran, 0));
+    let fresh = dir.join("fresh");
+    sweep::run(&sweep, &options(&fresh, 2)).expect("fresh");
+    for f in MERGED_FILES {
+        assert!(
+            read(&out.join(f)) == read(&fresh.join(f)),
+            "{f} differs after a stop and a second run"
+        );
+    }
+}
+
+#[test]
 fn an_output_folder_of_another_sweep_is_refused_and_left_alone() {
     let dir = scratch("other");
     let sweep = sweep_file(&dir);

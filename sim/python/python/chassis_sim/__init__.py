@@ -268,7 +268,9 @@ def sweep(
     ``chassis-sim sweep`` does: resumed if ``out`` holds an interrupted run of it.
 
     Returns ``results.csv`` (a row per case) as a DataFrame, or a list of dicts without pandas;
-    ``out`` also holds ``summary.md`` and the stability map ``map.png``.
+    ``out`` also holds ``summary.md`` and the stability map ``map.png``. Ctrl-C starts no further
+    case: the running ones finish and are recorded, and ``KeyboardInterrupt`` is raised; the same
+    call again goes on where it stopped.
     """
     results, _files = _native.sweep(os.fspath(file), os.fspath(out), jobs=jobs, progress=progress)
     return _read_csv(Path(results))

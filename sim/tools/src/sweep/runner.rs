@@ -18,7 +18,8 @@ use sim::metrics::{FIGURES, Status, figure};
 use sim::record::write_atomically;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
 /// The K-th of N deterministic slices of a sweep: cases whose id ≡ K − 1 (mod N). Round robin,
@@ -70,6 +71,9 @@ pub struct Options {
     pub progress: Progress,
     /// Font for the map's text; the usual system fonts when `None`.
     pub font: Option<PathBuf>,
+    /// Once set, no further case starts: those running finish and are recorded, the rest are
+    /// left for a later run of the same sweep (an interrupt from a caller that embeds it).
+    pub stop: Option<Arc<AtomicBool>>,
 }
 
 impl Options {
@@ -84,6 +88,7 @@ impl Options {
             max_cases: None,
             progress: Progress::Auto,
             font: None,
+            stop: None,
         }
     }
 }
@@ -97,7 +102,7 @@ pub struct SweepOutcome {
     pub ran: usize,
     /// Already finished in the output folder.
     pub skipped: usize,
-    /// Left for later by `max_cases`.
+    /// Left for later by `max_cases` or by [`Options::stop`].
     pub left: usize,
     /// Among the cases run now: failed (diverged) and error (could not run).
     pub failed: usize,
@@ -251,10 +256,22 @@ fn run_pool(
         failed: 0,
         errors: 0,
         write_error: None,
+        stopped: 0,
         last_write: Instant::now(),
         write_cost: std::time::Duration::ZERO,
     });
     let work = |case: &&Case| {
+        if opts
+            .stop
+            .as_ref()
+            .is_some_and(|s| s.load(Ordering::Relaxed))
+        {
+            let mut st = state
+                .lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner);
+            st.stopped += 1;
+            return;
+        }
         let record = run_case(sweep, case, fp, dir, opts.keep_runs || opts.only.is_some());
         let written = write_record(dir, &record);
         let mut st = state
@@ -318,9 +335,9 @@ fn outcome(
         recorded_errors: count(CaseStatus::Error),
         first_error,
         selected: selected.len(),
-        ran: plan.todo.len(),
+        ran: plan.todo.len() - st.stopped,
         skipped: plan.skipped,
-        left: plan.left,
+        left: plan.left + st.stopped,
         failed: st.failed,
         errors: st.errors,
         wall_s: started.elapsed().as_secs_f64(),
@@ -334,6 +351,8 @@ struct State {
     failed: usize,
     errors: usize,
     write_error: Option<SweepRunError>,
+    /// Cases not started because [`Options::stop`] was set.
+    stopped: usize,
     /// When `results.csv` was last rewritten, and how long that took.
     last_write: Instant,
     write_cost: std::time::Duration,
