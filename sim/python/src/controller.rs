@@ -12,7 +12,8 @@
 //!
 //! A cylinder left out holds its length. Optional: `name` (a str, for the logs; "python" when
 //! absent), `signal_names()` (the time series' extra columns), `reset()`. An exception in
-//! `update`, or a command that cannot be read, ends the run as failed at that tick with the
+//! `update`, or a command that cannot be read (a NaN or an infinity among its numbers, the
+//! signals apart), ends the run as failed at that tick with the
 //! Python traceback (or the problem) as the summary's `failure`; a `KeyboardInterrupt` there
 //! stops the run and is raised again by `run`.
 
@@ -134,9 +135,17 @@ impl PyController {
     }
 }
 
+/// A command's number: finite, as the FMU controller's outputs must be (a NaN or an infinity
+/// is a controller's bug, which ends the run rather than be read as a closed valve).
 fn number(v: &Bound<'_, PyAny>, key: &str) -> Result<f64, String> {
-    v.extract::<f64>()
-        .map_err(|_| format!("{key}: expected a number, got {}", type_name(v)))
+    let x = v
+        .extract::<f64>()
+        .map_err(|_| format!("{key}: expected a number, got {}", type_name(v)))?;
+    if x.is_finite() {
+        Ok(x)
+    } else {
+        Err(format!("{key}: {x} is not a finite number"))
+    }
 }
 
 fn type_name(v: &Bound<'_, PyAny>) -> String {

@@ -62,6 +62,11 @@ def test_an_exception_in_the_controller_fails_the_run_with_its_traceback():
     ({"cylinders": {"rear_left": {"rate_m_s": "fast"}}}, "cylinders.rear_left.rate_m_s"),
     ({"cylinders": {"rear_left": {"rate_m_s": 0.1, "length_m": 0.5}}}, "exactly one"),
     ({"speed_limit": 3.0}, "unknown key `speed_limit`"),
+    ({"cylinders": {"rear_left": {"rate_m_s": float("nan")}}},
+     "cylinders.rear_left.rate_m_s: NaN is not a finite number"),
+    ({"cylinders": {"front_right": {"length_m": float("inf")}}},
+     "cylinders.front_right.length_m: inf is not a finite number"),
+    ({"speed_limit_m_s": float("-inf")}, "speed_limit_m_s: -inf is not a finite number"),
     (42, "update returned int"),
 ])
 def test_a_command_that_cannot_be_read_fails_the_run_naming_it(answer, problem):

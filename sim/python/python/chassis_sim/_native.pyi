@@ -19,6 +19,8 @@ or a list of six, each ``"hold"``/None or one of ``{"length_m": x}``, ``{"rate_m
 ``signals`` (the values of ``signal_names()``, logged as time-series columns).
 
 Optional on the object: ``name`` (str), ``signal_names()`` (list of str), ``reset()``.
+A command that cannot be read (a NaN or an infinity among its numbers included) ends the run
+as failed, naming the key; so does an exception in ``update``, with its traceback.
 """
 
 from typing import Any, Optional, Sequence
