@@ -110,11 +110,13 @@ def test_an_object_without_update_is_refused():
 def test_ctrl_c_stops_a_run_and_leaves_its_folder_as_it_was(tmp_path):
     first = chassis_sim.run("validation/park_30deg", out=tmp_path)
     before = (tmp_path / "summary.json").read_bytes()
+    # A park of 300 s takes seconds of wall time in any build: the interrupt comes mid-run.
     timer = threading.Timer(0.3, _thread.interrupt_main)
     timer.start()
     try:
         with pytest.raises(KeyboardInterrupt):
-            chassis_sim.run(PID_CASE, out=tmp_path)
+            chassis_sim.run("validation/park_30deg", set={"manoeuvre.duration_s": 300.0},
+                            out=tmp_path)
     finally:
         timer.cancel()
     assert (tmp_path / "summary.json").read_bytes() == before

@@ -36,7 +36,9 @@ def test_ctrl_c_stops_a_sweep_between_cases_and_the_same_call_goes_on(cli, tmp_p
     import threading
 
     sweep = "sweeps/smoke_short_turns.sweep.toml"
-    timer = threading.Timer(1.0, _thread.interrupt_main)
+    # Mid-sweep in any build: its twelve cases take seconds one after the other, and the case
+    # running when the interrupt comes finishes and is recorded.
+    timer = threading.Timer(0.5, _thread.interrupt_main)
     timer.start()
     try:
         with pytest.raises(KeyboardInterrupt):
