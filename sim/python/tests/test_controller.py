@@ -141,9 +141,14 @@ def test_the_interpreter_is_released_while_stepping():
 
     t = threading.Thread(target=count)
     t.start()
+    import time
+
     try:
+        start = time.perf_counter()
         chassis_sim.run(PID_CASE)
+        wall_s = time.perf_counter() - start
     finally:
         stop.set()
         t.join()
-    assert len(ticks) > 50
+    # The thread waits 1 ms a tick: held, the interpreter would let it run a tick or two.
+    assert len(ticks) > 0.2 * wall_s * 1000, (len(ticks), wall_s)
