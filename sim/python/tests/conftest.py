@@ -40,3 +40,27 @@ def cli():
 @pytest.fixture(scope="session")
 def repo():
     return REPO
+
+
+@pytest.fixture
+def ctrl_c():
+    """Ctrl-C as a terminal or a notebook's kernel delivers it: Python's own SIGINT handler in
+    place (a process started in the background, as a CI job may be, inherits SIGINT ignored,
+    and `_thread.interrupt_main` then does nothing), and a function that presses it after a
+    delay."""
+    import _thread
+    import signal
+    import threading
+
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    timers = []
+
+    def press_after(seconds):
+        t = threading.Timer(seconds, _thread.interrupt_main)
+        timers.append(t)
+        t.start()
+
+    yield press_after
+    for t in timers:
+        t.cancel()
+    signal.signal(signal.SIGINT, previous)

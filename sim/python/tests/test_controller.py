@@ -1,7 +1,6 @@
 """A controller written in Python in the loop: the Python PID against the built-in one, bit for
 bit; what happens when the controller raises, answers nonsense, or the user presses Ctrl-C."""
 
-import _thread
 import dataclasses
 import threading
 
@@ -107,18 +106,14 @@ def test_an_object_without_update_is_refused():
         chassis_sim.run("validation/park_30deg", controller=object())
 
 
-def test_ctrl_c_stops_a_run_and_leaves_its_folder_as_it_was(tmp_path):
+def test_ctrl_c_stops_a_run_and_leaves_its_folder_as_it_was(tmp_path, ctrl_c):
     first = chassis_sim.run("validation/park_30deg", out=tmp_path)
     before = (tmp_path / "summary.json").read_bytes()
     # A park of 300 s takes seconds of wall time in any build: the interrupt comes mid-run.
-    timer = threading.Timer(0.3, _thread.interrupt_main)
-    timer.start()
-    try:
-        with pytest.raises(KeyboardInterrupt):
-            chassis_sim.run("validation/park_30deg", set={"manoeuvre.duration_s": 300.0},
-                            out=tmp_path)
-    finally:
-        timer.cancel()
+    ctrl_c(0.3)
+    with pytest.raises(KeyboardInterrupt):
+        chassis_sim.run("validation/park_30deg", set={"manoeuvre.duration_s": 300.0},
+                        out=tmp_path)
     assert (tmp_path / "summary.json").read_bytes() == before
     assert first.status == "completed"
 

@@ -31,20 +31,13 @@ def test_check_returns_each_scenario_as_check_json_has_it(cli, tmp_path):
         chassis_sim.check(["validation/no_such_scenario"])
 
 
-def test_ctrl_c_stops_a_sweep_between_cases_and_the_same_call_goes_on(cli, tmp_path):
-    import _thread
-    import threading
-
+def test_ctrl_c_stops_a_sweep_between_cases_and_the_same_call_goes_on(cli, tmp_path, ctrl_c):
     sweep = "sweeps/smoke_short_turns.sweep.toml"
     # Mid-sweep in any build: its twelve cases take seconds one after the other, and the case
     # running when the interrupt comes finishes and is recorded.
-    timer = threading.Timer(0.5, _thread.interrupt_main)
-    timer.start()
-    try:
-        with pytest.raises(KeyboardInterrupt):
-            chassis_sim.sweep(sweep, tmp_path / "py", jobs=1, progress=False)
-    finally:
-        timer.cancel()
+    ctrl_c(0.5)
+    with pytest.raises(KeyboardInterrupt):
+        chassis_sim.sweep(sweep, tmp_path / "py", jobs=1, progress=False)
     partial = list((tmp_path / "py" / "cases").glob("*.json"))
     assert 0 < len(partial) < 12, len(partial)
     df = chassis_sim.sweep(sweep, tmp_path / "py", jobs=1, progress=False)
