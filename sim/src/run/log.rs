@@ -5,6 +5,7 @@
 //! ends `rollover.grace_s` after a rollover.
 
 use super::failure::RunFailure;
+use super::profile::Stage;
 use super::{Flow, LogTick, Model, RunError, RunObserver, State, sense};
 use crate::record::{RecordError, TimeseriesWriter};
 use controllers::Controller;
@@ -70,6 +71,7 @@ pub(super) fn tick(
     ];
     extra.extend(state.controller.signal_values());
     state.log.write(&outcome.metrics, &extra)?;
+    state.clock.lap(Stage::Log);
     observer
         .on_log_tick(&LogTick::new(
             time_s,
@@ -79,6 +81,7 @@ pub(super) fn tick(
             &state.world,
         ))
         .map_err(RunError::Observer)?;
+    state.clock.lap(Stage::Observer);
     if let Some(problem) = state.watchdog.check(&sample, &state.world.terrain) {
         state.failure = Some(RunFailure::Watchdog { time_s, problem });
         return Ok(Flow::Break(()));

@@ -34,6 +34,7 @@ mod log;
 mod observe;
 mod physics;
 mod prepare;
+mod profile;
 mod sense;
 mod settle;
 #[cfg(test)]
@@ -47,6 +48,7 @@ use crate::scenario::{Manoeuvre, Scenario};
 use crate::vehicle::ContactModel;
 use chassis_model::{Chassis, Side};
 use controllers::{Command, Controller};
+use profile::{Stage, StageClock};
 use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -54,6 +56,7 @@ use std::time::Instant;
 pub use failure::Divergence;
 pub use observe::{Both, LogTick, NoObserver, ObserverError, RunObserver, RunStart};
 pub use prepare::{PrepareError, Prepared, load_chassis, prepare};
+pub use profile::{ENGINE_TIMERS, EngineTimes, StageTimes};
 pub use world::World;
 
 pub use crate::record::SCENARIO_FILE;
@@ -127,21 +130,31 @@ pub fn run_observed(
         })
         .map_err(RunError::Observer)?;
     let started = Instant::now();
+    if observer.times_stages() {
+        state.clock = StageClock::on();
+        state.world.physics.physics_pipeline.counters.enable();
+    }
 
     settle::settle(&model, &mut state);
+    state.clock.lap(Stage::Settle);
     for k in 0..model.clock.steps {
         if state.failure.is_some() {
             break;
         }
         let t = k as f64 * model.clock.dt;
-        if control::tick(&model, &mut state, k, t).is_break() {
+        let ticked = control::tick(&model, &mut state, k, t);
+        state.clock.lap(Stage::Control);
+        if ticked.is_break() {
             break;
         }
         actuate::actuate(&model, &mut state, t);
+        state.clock.lap(Stage::Actuate);
         if physics::step(&model, &mut state, k, t).is_break() {
             break;
         }
-        if log::tick(&model, &mut state, t, observer)?.is_break() {
+        let logged = log::tick(&model, &mut state, t, observer)?;
+        state.clock.lap(Stage::Log);
+        if logged.is_break() {
             break;
         }
     }
@@ -205,6 +218,8 @@ struct State<'a> {
     /// Why the run stopped early, if it did.
     failure: Option<failure::RunFailure>,
     watchdog: watchdog::Watchdog,
+    /// The stages' clock, on when the observer asks for their times.
+    clock: StageClock,
 }
 
 impl<'a> State<'a> {
@@ -240,6 +255,7 @@ impl<'a> State<'a> {
             done: 0,
             failure: None,
             watchdog: watchdog::Watchdog::default(),
+            clock: StageClock::off(),
         })
     }
 }
@@ -270,6 +286,7 @@ fn finish(
         manoeuvre,
         done,
         failure,
+        clock,
         ..
     } = state;
     let hash = log.finish()?;
@@ -285,6 +302,9 @@ fn finish(
         None => summary.complete(),
     }
     record::write_summary(&out_dir.join(record::SUMMARY_FILE), metrics.summary())?;
+    if let Some(times) = clock.into_times() {
+        observer.on_stage_times(&times);
+    }
     observer
         .on_finish(metrics.summary())
         .map_err(RunError::Observer)?;

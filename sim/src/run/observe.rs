@@ -2,6 +2,7 @@
 //! description once, every logged step, and the outcome. Plain data and the world's body poses;
 //! no viewer type crosses this boundary.
 
+use super::profile::StageTimes;
 use super::world::World;
 use crate::metrics::{Sample, StepOutcome, Summary};
 use crate::scenario::Scenario;
@@ -70,10 +71,19 @@ impl<'a> LogTick<'a> {
 /// Called by the step loop: [`Self::on_start`] once, [`Self::on_log_tick`] after each logged
 /// step's CSV row, [`Self::on_finish`] with the final summary (also for a run that diverged).
 /// A run that stops with an error calls no `on_finish`: an observer keeps what it has on drop.
+///
+/// An observer that answers [`Self::times_stages`] with `true` is given the run's
+/// [`StageTimes`] before [`Self::on_finish`] (a benchmark's; the clock reads cost a little).
 pub trait RunObserver {
     fn on_start(&mut self, start: &RunStart<'_>) -> Result<(), ObserverError>;
     fn on_log_tick(&mut self, tick: &LogTick<'_>) -> Result<(), ObserverError>;
     fn on_finish(&mut self, summary: &Summary) -> Result<(), ObserverError>;
+    /// Whether the loop should time its stages for this observer.
+    fn times_stages(&self) -> bool {
+        false
+    }
+    /// The run's time by stage, when [`Self::times_stages`] asked for it.
+    fn on_stage_times(&mut self, _times: &StageTimes) {}
 }
 
 /// Observes nothing: a headless run.
@@ -108,5 +118,12 @@ impl RunObserver for Both<'_> {
     fn on_finish(&mut self, summary: &Summary) -> Result<(), ObserverError> {
         self.0.on_finish(summary)?;
         self.1.on_finish(summary)
+    }
+    fn times_stages(&self) -> bool {
+        self.0.times_stages() || self.1.times_stages()
+    }
+    fn on_stage_times(&mut self, times: &StageTimes) {
+        self.0.on_stage_times(times);
+        self.1.on_stage_times(times);
     }
 }

@@ -4,6 +4,7 @@
 //! CMs and filtered CM accelerations.
 
 use super::failure::{Divergence, RunFailure};
+use super::profile::Stage;
 use super::world::{World, groups};
 use super::{Flow, Model, State};
 use crate::hydraulics::Measurement;
@@ -17,7 +18,13 @@ const RUNAWAY_SPEED_M_S: f32 = 1.0e3;
 
 /// Step `k` of the run (from t to t + dt); breaks when the world diverged.
 pub(super) fn step(model: &Model<'_>, state: &mut State<'_>, k: u64, t: f64) -> Flow {
-    let advanced = advance(&mut state.world, model.clock.dt);
+    state.world.physics.step();
+    state.clock.lap(Stage::EngineStep);
+    state
+        .clock
+        .step_done(&state.world.physics.physics_pipeline.counters);
+    let advanced = state.world.read_back(model.clock.dt);
+    state.clock.lap(Stage::Readback);
     state.done = k + 1;
     match advanced {
         Ok(()) => ControlFlow::Continue(()),
@@ -34,15 +41,21 @@ pub(super) fn step(model: &Model<'_>, state: &mut State<'_>, k: u64, t: f64) -> 
 /// One engine step of `dt`, then the read-back; the first diverged body, if one did.
 pub(super) fn advance(world: &mut World<'_>, dt: f64) -> Result<(), Divergence> {
     world.physics.step();
-    if let Some(divergence) = world.divergence() {
-        return Err(divergence);
-    }
-    world.observe_cylinders();
-    world.after_step(dt);
-    Ok(())
+    world.read_back(dt)
 }
 
 impl World<'_> {
+    /// What follows each engine step: the first diverged body, if one did; else the
+    /// cylinders and the groups read back.
+    fn read_back(&mut self, dt: f64) -> Result<(), Divergence> {
+        if let Some(divergence) = self.divergence() {
+            return Err(divergence);
+        }
+        self.observe_cylinders();
+        self.after_step(dt);
+        Ok(())
+    }
+
     /// Measure the joint coordinates the step left ([`World::joints`]) and feed the engine's
     /// cylinder lengths, rates and forces back into the hydraulic model: the length and rate
     /// through the mounting triangle from the hinge's swing, the force from the torque the

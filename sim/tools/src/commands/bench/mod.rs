@@ -1,5 +1,7 @@
 //! `chassis-sim bench`: the step loop's speed on the reference scenario, on one core.
 
+mod stages;
+
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -15,6 +17,11 @@ pub struct Args {
     /// recording's overhead.
     #[arg(long)]
     recording: bool,
+    /// Also time each run's stages (control, actuators, the engine's step, readback, logging,
+    /// the observer; the engine's own stages in a build with `--features engine-profiler`), in
+    /// runs of their own after the timed ones, and print them per step.
+    #[arg(long)]
+    stages: bool,
     /// Instead: the throughput of this sweep file (cases per second) on 1 thread and on
     /// `--jobs` threads, each from an empty output folder.
     #[arg(long, value_name = "FILE")]
@@ -63,6 +70,25 @@ pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
             rrd_bytes = std::fs::metadata(&rrd).map(|m| m.len()).unwrap_or(0);
         }
     }
+    let mut staged = Vec::new();
+    let mut staged_recorded = Vec::new();
+    if args.stages {
+        for _ in 0..args.runs.max(1) {
+            let mut timer = stages::StageTimer::default();
+            sim::run::prepare(None, &args.set)?.run(&dir, &mut timer)?;
+            staged.extend(timer.times);
+            if args.recording {
+                let targets = sim_tools::visual::Targets {
+                    rrd: Some(dir.join("bench.rrd")),
+                    ..Default::default()
+                };
+                let mut timer = stages::StageTimer::default();
+                let prepared = sim::run::prepare(None, &args.set)?;
+                sim_tools::visual::run_recorded_with(prepared, &dir, &targets, &mut timer)?;
+                staged_recorded.extend(timer.times);
+            }
+        }
+    }
     let _ = std::fs::remove_dir_all(&dir);
     let t = &scenario.timing;
     outln!(
@@ -92,6 +118,16 @@ pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
             100.0 * (recorded / plain.max(1e-9) - 1.0)
         );
         outln!("recording size: {:.2} MB", rrd_bytes as f64 / 1e6);
+    }
+    if !staged.is_empty() {
+        for line in stages::table("the run", &staged) {
+            outln!("{line}");
+        }
+    }
+    if !staged_recorded.is_empty() {
+        for line in stages::table("the run with its recording", &staged_recorded) {
+            outln!("{line}");
+        }
     }
     Ok(ExitCode::SUCCESS)
 }
