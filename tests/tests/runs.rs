@@ -185,8 +185,8 @@ impl sim::run::RunObserver for StageTimer {
 }
 
 /// Timing a run's stages reads clocks and nothing else: the same bits as the run untimed, every
-/// step after t = 0 counted, and the stages' times within the run's wall time. In a build with
-/// the engine's timers its own stages are there too, inside its step.
+/// step after t = 0 counted, the stages' times within the run's wall time, and the engine's own
+/// stages inside its step.
 #[test]
 fn a_run_timed_by_stage_is_the_same_run() {
     let s = scenario(PARK, &["manoeuvre.duration_s=1.5".into()]);
@@ -207,9 +207,9 @@ fn a_run_timed_by_stage_is_the_same_run() {
     let stages = t.settle + t.control + t.actuate + t.engine_step + t.readback + t.log + t.observer;
     assert!(stages <= wall, "{stages:?} in stages, {wall:?} in all");
     assert!(t.engine_step > t.actuate, "{t:?}");
-    // The engine's own stages are there exactly when this build has its timers.
-    assert_eq!(t.engine.is_some(), sim::run::ENGINE_TIMERS);
-    if let Some(e) = t.engine {
-        assert!(e.step <= t.engine_step && e.solve > std::time::Duration::ZERO);
-    }
+    let e = t.engine;
+    assert!(
+        e.step <= t.engine_step && e.solve > std::time::Duration::ZERO,
+        "{e:?}"
+    );
 }

@@ -1,17 +1,12 @@
 //! Where a run's time goes, by stage: the loop's own stages timed between them, and the
-//! engine's step broken down by rapier's counters. Off unless an observer asks
+//! engine's step broken down by rapier's counters (its `profiler` feature, on in this build:
+//! rapier's timers read the clock whether or not its counters are on, which costs 0.6 % more
+//! instructions in a run and nothing measurable in its wall time). Off unless an observer asks
 //! ([`super::RunObserver::times_stages`]): then one clock reading at each stage boundary, and
-//! the engine's counters read after each of its steps.
-//!
-//! The engine's breakdown needs rapier's timers compiled in (the feature `engine-profiler`,
-//! which turns on rapier's `profiler`); without it [`StageTimes::engine`] is `None` and only
-//! the engine's step as a whole is timed.
+//! the engine's counters on and read after each of its steps.
 
 use rapier3d::counters::Counters;
 use std::time::{Duration, Instant};
-
-/// Whether this build has the engine's timers (the feature `engine-profiler`).
-pub const ENGINE_TIMERS: bool = cfg!(feature = "engine-profiler");
 
 /// A run's time by stage, summed over its steps after t = 0 (the settling apart).
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -34,8 +29,8 @@ pub struct StageTimes {
     pub log: Duration,
     /// The observer's share of the log ticks (a recording's logging, for one).
     pub observer: Duration,
-    /// The engine's step by its own stages, where this build has its timers.
-    pub engine: Option<EngineTimes>,
+    /// The engine's step by its own stages.
+    pub engine: EngineTimes,
 }
 
 /// The engine's step by rapier's counters, summed over the run's steps after t = 0.
@@ -140,9 +135,7 @@ impl StageClock {
             return;
         };
         times.steps += 1;
-        if ENGINE_TIMERS && counters.enabled() {
-            times.engine.get_or_insert_default().add(counters);
-        }
+        times.engine.add(counters);
     }
 
     pub(super) fn into_times(self) -> Option<StageTimes> {

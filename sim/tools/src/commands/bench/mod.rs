@@ -17,9 +17,9 @@ pub struct Args {
     /// recording's overhead.
     #[arg(long)]
     recording: bool,
-    /// Also time each run's stages (control, actuators, the engine's step, readback, logging,
-    /// the observer; the engine's own stages in a build with `--features engine-profiler`), in
-    /// runs of their own after the timed ones, and print them per step.
+    /// Also time each run's stages (control, actuators, the engine's step and its own stages,
+    /// readback, logging, the observer), in runs of their own after the timed ones, and print
+    /// them per step.
     #[arg(long)]
     stages: bool,
     /// Instead: the throughput of this sweep file (cases per second) on 1 thread and on

@@ -1,5 +1,5 @@
-//! `chassis-sim bench --stages`: where a step's time goes, by the loop's stages and, in a build
-//! with the feature `engine-profiler`, by the engine's own.
+//! `chassis-sim bench --stages`: where a step's time goes, by the loop's stages and by the
+//! engine's own.
 
 use sim::metrics::Summary;
 use sim::run::{ObserverError, RunObserver, StageTimes};
@@ -33,102 +33,101 @@ impl RunObserver for StageTimer {
 struct Row {
     name: &'static str,
     indent: usize,
-    pick: fn(&StageTimes) -> Option<Duration>,
+    pick: fn(&StageTimes) -> Duration,
 }
 
 const ROWS: &[Row] = &[
     Row {
         name: "control ticks",
         indent: 0,
-        pick: |t| Some(t.control),
+        pick: |t| t.control,
     },
     Row {
         name: "actuators",
         indent: 0,
-        pick: |t| Some(t.actuate),
+        pick: |t| t.actuate,
     },
     Row {
         name: "engine step",
         indent: 0,
-        pick: |t| Some(t.engine_step),
+        pick: |t| t.engine_step,
     },
     Row {
         name: "user changes",
         indent: 1,
-        pick: |t| t.engine.map(|e| e.user_changes),
+        pick: |t| t.engine.user_changes,
     },
     Row {
         name: "broad phase",
         indent: 1,
-        pick: |t| t.engine.map(|e| e.broad_phase),
+        pick: |t| t.engine.broad_phase,
     },
     Row {
         name: "narrow phase",
         indent: 1,
-        pick: |t| t.engine.map(|e| e.narrow_phase),
+        pick: |t| t.engine.narrow_phase,
     },
     Row {
         name: "islands",
         indent: 1,
-        pick: |t| t.engine.map(|e| e.islands),
+        pick: |t| t.engine.islands,
     },
     Row {
         name: "body update",
         indent: 1,
-        pick: |t| t.engine.map(|e| e.body_update),
+        pick: |t| t.engine.body_update,
     },
     Row {
         name: "solver assembly",
         indent: 1,
-        pick: |t| t.engine.map(|e| e.assembly),
+        pick: |t| t.engine.assembly,
     },
     Row {
         name: "solve",
         indent: 1,
-        pick: |t| t.engine.map(|e| e.solve),
+        pick: |t| t.engine.solve,
     },
     Row {
         name: "solver, rest",
         indent: 1,
-        pick: |t| t.engine.map(|e| e.solver_rest),
+        pick: |t| t.engine.solver_rest,
     },
     Row {
         name: "ccd",
         indent: 1,
-        pick: |t| t.engine.map(|e| e.ccd),
+        pick: |t| t.engine.ccd,
     },
     Row {
         name: "not in a counter",
         indent: 1,
         pick: |t| {
-            t.engine.map(|e| {
-                let counted = e.user_changes
-                    + e.broad_phase
-                    + e.narrow_phase
-                    + e.islands
-                    + e.body_update
-                    + e.assembly
-                    + e.solve
-                    + e.solver_rest
-                    + e.ccd;
-                t.engine_step.saturating_sub(counted)
-            })
+            let e = &t.engine;
+            let counted = e.user_changes
+                + e.broad_phase
+                + e.narrow_phase
+                + e.islands
+                + e.body_update
+                + e.assembly
+                + e.solve
+                + e.solver_rest
+                + e.ccd;
+            t.engine_step.saturating_sub(counted)
         },
     },
     Row {
         name: "readback",
         indent: 0,
-        pick: |t| Some(t.readback),
+        pick: |t| t.readback,
     },
     Row {
         name: "log ticks",
         indent: 0,
-        pick: |t| Some(t.log),
+        pick: |t| t.log,
     },
     Row {
         name: "observer",
         indent: 0,
-        pick: |t| Some(t.observer),
+        pick: |t| t.observer,
     },
 ];
 
@@ -151,14 +150,7 @@ pub fn table(title: &str, runs: &[StageTimes]) -> Vec<String> {
         runs.first().map_or(0, |t| t.steps)
     )];
     for row in ROWS {
-        let values: Option<Vec<f64>> = runs
-            .iter()
-            .map(|t| (row.pick)(t).map(|d| per_step(t, d)))
-            .collect();
-        let Some(values) = values.filter(|v| !v.is_empty()) else {
-            continue;
-        };
-        let us = median(values);
+        let us = median(runs.iter().map(|t| per_step(t, (row.pick)(t))).collect());
         lines.push(format!(
             "  {:<w$}{us:>8.2}  {:>5.1} %",
             format!("{}{}", "  ".repeat(row.indent), row.name),
@@ -167,16 +159,10 @@ pub fn table(title: &str, runs: &[StageTimes]) -> Vec<String> {
         ));
     }
     lines.push(format!("  {:<22}{total:>8.2}  100.0 %", "the loop"));
-    if runs.iter().any(|t| t.engine.is_some()) {
-        lines.push(
-            "  (solve: each substep's rows brought up to date, the PGS iterations, the integration \
-             and the writeback, which the engine's counters do not split)"
-                .into(),
-        );
-    } else {
-        lines.push(
-            "  (the engine's own stages need a build with --features engine-profiler)".into(),
-        );
-    }
+    lines.push(
+        "  (solve: each substep's rows brought up to date, the PGS iterations, the integration and \
+         the writeback, which the engine's counters do not split)"
+            .into(),
+    );
     lines
 }
