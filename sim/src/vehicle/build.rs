@@ -293,13 +293,7 @@ fn wheel_joint(
     carrier: BodyId,
 ) -> GenericJoint {
     let centre = config.wheel_centres[t.index()];
-    let frame = if t.frame() == chassis_model::FrameId::Rear {
-        BodyId::RearFrame
-    } else {
-        BodyId::FrontFrame
-    };
-    let down = config.body(carrier).rotation.inverse()
-        * (config.body(frame).rotation * -nalgebra::Vector3::z());
+    let down = tyre_radial_axis(config, t);
     let axle = nalgebra::Vector3::y();
     let basis = nalgebra::Rotation3::from_basis_unchecked(&[down, axle, down.cross(&axle)]);
     let joint_rot = nalgebra::UnitQuaternion::from_rotation_matrix(&basis);
@@ -323,6 +317,20 @@ fn wheel_joint(
     )
     .contacts_enabled(false)
     .build()
+}
+
+/// Tyre `t`'s radial direction in its carrier's frame, for the machine assembled at `config`:
+/// its frame's downward normal, along which the tyre's spring acts (fixed in the carrier, so a
+/// swinging leg turns it with the leg).
+pub fn tyre_radial_axis(config: &chassis_model::Configuration, t: Tyre) -> nalgebra::Vector3<f64> {
+    let carrier = BodyId::Leg(Kinematics::wheel_carrier(t));
+    let frame = if t.frame() == chassis_model::FrameId::Rear {
+        BodyId::RearFrame
+    } else {
+        BodyId::FrontFrame
+    };
+    config.body(carrier).rotation.inverse()
+        * (config.body(frame).rotation * -nalgebra::Vector3::z())
 }
 
 /// Each cylinder's base B in its parent's frame and rod end C in its leg's frame.

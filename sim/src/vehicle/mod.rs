@@ -1,16 +1,15 @@
-//! The chassis as a Rapier articulated rigid-body model: a tree in reduced coordinates.
+//! The chassis as a Rapier articulated rigid-body model: a tree of impulse joints.
 //!
-//! The machine's fourteen bodies (two frames, six legs, six wheels) form one multibody rooted at
-//! the rear frame, whose coordinates are exactly the kinematics' joint coordinates (the waist's
-//! yaw, pitch and roll, the six swing angles), plus each tyre's radial travel and spin. No
-//! constraint row holds a joint together: the engine integrates the tree's generalized
-//! coordinates, so a light leg between a heavy frame and a wheel costs nothing in convergence.
-//! The only rows are the ground contacts, the joint limits, the steering servo and the six
-//! cylinders. The joints:
+//! The machine's fourteen bodies (two frames, six legs, six wheels) are rigid bodies placed by
+//! the kinematics and joined in a tree by thirteen impulse joints, about 85 one-dimensional
+//! constraint rows solved by the engine's PGS iterations with the ground contacts (reduced
+//! coordinates were measured slower in rapier 0.36: `docs/performance.md`). The joints' error
+//! against the kinematics is the iterations' residual, held under a millimetre by the default
+//! solver settings (`run::tests`). The joints:
 //!
-//! - waist: three hinges through W in the kinematics' order, yaw (steering, a stiff position
-//!   servo up to the waist's torque), then pitch, then roll (free with limits, or locked), joined
-//!   by two links without mass;
+//! - waist: one joint through W, its linear axes locked, its yaw (steering, a stiff position
+//!   servo up to the waist's torque), pitch and roll each free with limits or locked, the
+//!   limits given in the engine's measure for the present pitch and roll;
 //! - legs: a hinge each, whose coordinate is the swing angle, limited to the swing range (the
 //!   cylinder's stroke ends);
 //! - wheels: a joint each, free to spin about the axle (driven by a torque from the hydrostatic
@@ -28,7 +27,7 @@ pub mod convert;
 pub mod inputs;
 pub mod readout;
 
-pub use build::{ContactModel, Vehicle, build_vehicle};
+pub use build::{ContactModel, Vehicle, build_vehicle, tyre_radial_axis};
 
 /// Solve tyre friction in the engine's position-correcting pass as well as in its velocity pass.
 /// By default friction sits out the correcting pass, so every joint correction may slide the

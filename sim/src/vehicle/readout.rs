@@ -26,6 +26,31 @@ pub fn body_pose(world: &PhysicsWorld, vehicle: &Vehicle, id: BodyId) -> Isometr
     }
 }
 
+/// A body's mass properties as the engine holds them (its own, its share of the cylinders' and,
+/// for a leg, the armature about its hinge), in its own frame, from the engine's f32 values.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Inertial {
+    pub mass_kg: f64,
+    pub cm_m: nalgebra::Point3<f64>,
+    /// The inertia tensor about the CM in the body's axes, kg·m².
+    pub inertia_kg_m2: nalgebra::Matrix3<f64>,
+}
+
+/// The mass properties of one of the bodies of the physics (a frame, a leg or a wheel).
+pub fn inertial(world: &PhysicsWorld, vehicle: &Vehicle, id: BodyId) -> Inertial {
+    // The engine sums a body's mass properties (its own and its colliders') at its first step:
+    // a world just built has none yet, so they are summed here, on a copy.
+    let mut body = world.bodies[vehicle.body(id)].clone();
+    body.recompute_mass_properties_from_colliders(&world.colliders);
+    let m = &body.mass_properties().local_mprops;
+    let columns = m.reconstruct_inertia_matrix().to_cols_array_2d();
+    Inertial {
+        mass_kg: f64::from(m.mass()),
+        cm_m: nalgebra::Point3::from(convert::to_vec(m.local_com)),
+        inertia_kg_m2: nalgebra::Matrix3::from_fn(|r, c| f64::from(columns[c][r])),
+    }
+}
+
 /// A body's CM velocity and angular velocity, world.
 pub fn body_velocity(
     world: &PhysicsWorld,

@@ -9,6 +9,8 @@
 //!   case records, in shards and merged; the results table, the summary and the stability map;
 //! - [`tune`]: the candidates of a finished sweep (the values of its gain axes) ranked over
 //!   its training cases: fewest rollovers, the largest least index, the least speed given up;
+//! - [`export`]: the machine as another engine's model (MuJoCo's MJCF), placed, weighed and
+//!   jointed as the simulator builds it, for holding the two engines to each other;
 //! - [`inspect`]: the machine at one pose (kinematics, standing, level-ground loads) and the
 //!   paper's quasi-static analysis, as plain data;
 //! - [`paper`]: the paper's cases run and compared with the paper, in markdown with plots;
@@ -29,6 +31,7 @@
 
 pub mod batch;
 pub mod check;
+pub mod export;
 pub mod inspect;
 pub mod paper;
 pub mod plot;

@@ -65,6 +65,8 @@ enum Command {
     Static(commands::static_analysis::Args),
     /// Evaluate a fuzzy rule base (TOML or MATLAB .fis) at one input, like `evalfis`.
     FuzzyEval(commands::fuzzy_eval::Args),
+    /// Write the machine as another engine's model: `export mjcf` for MuJoCo.
+    Export(commands::export::Args),
 }
 
 fn main() -> ExitCode {
@@ -81,6 +83,7 @@ fn main() -> ExitCode {
         Command::Kinematics(args) => commands::kinematics::run(&args),
         Command::Static(args) => commands::static_analysis::run(&args),
         Command::FuzzyEval(args) => commands::fuzzy_eval::run(&args),
+        Command::Export(args) => commands::export::run(&args),
     };
     match result {
         Ok(code) => code,

@@ -3,6 +3,7 @@
 pub mod bench;
 pub mod check;
 pub mod converge;
+pub mod export;
 pub mod fuzzy_eval;
 pub mod kinematics;
 pub mod report;

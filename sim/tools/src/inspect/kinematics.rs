@@ -185,8 +185,8 @@ pub struct Loads {
 
 /// How long the parked machine stands before its loads are read, and over how long the last
 /// part of that they are averaged, s.
-const PARKED_S: f64 = 4.0;
-const PARKED_MEAN_S: f64 = 1.0;
+pub const PARKED_S: f64 = 4.0;
+pub const PARKED_MEAN_S: f64 = 1.0;
 
 impl Loads {
     pub fn table(&self) -> String {
