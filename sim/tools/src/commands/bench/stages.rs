@@ -2,7 +2,7 @@
 //! engine's own.
 
 use sim::metrics::Summary;
-use sim::run::{ObserverError, RunObserver, StageTimes};
+use sim::run::{EngineTimes, ObserverError, RunObserver, StageTimes};
 use std::time::Duration;
 
 /// An observer that asks the loop for its stage times and keeps them.
@@ -29,107 +29,43 @@ impl RunObserver for StageTimer {
     }
 }
 
-/// One row of the table: a name, its indent, and the stage's time in one run.
-struct Row {
-    name: &'static str,
-    indent: usize,
-    pick: fn(&StageTimes) -> Duration,
-}
+/// The table's rows: a name, its indent (the engine's own stages under its step), and the
+/// stage's time in one run.
+type Pick = fn(&StageTimes) -> Duration;
 
-const ROWS: &[Row] = &[
-    Row {
-        name: "control ticks",
-        indent: 0,
-        pick: |t| t.control,
-    },
-    Row {
-        name: "actuators",
-        indent: 0,
-        pick: |t| t.actuate,
-    },
-    Row {
-        name: "engine step",
-        indent: 0,
-        pick: |t| t.engine_step,
-    },
-    Row {
-        name: "user changes",
-        indent: 1,
-        pick: |t| t.engine.user_changes,
-    },
-    Row {
-        name: "broad phase",
-        indent: 1,
-        pick: |t| t.engine.broad_phase,
-    },
-    Row {
-        name: "narrow phase",
-        indent: 1,
-        pick: |t| t.engine.narrow_phase,
-    },
-    Row {
-        name: "islands",
-        indent: 1,
-        pick: |t| t.engine.islands,
-    },
-    Row {
-        name: "body update",
-        indent: 1,
-        pick: |t| t.engine.body_update,
-    },
-    Row {
-        name: "solver assembly",
-        indent: 1,
-        pick: |t| t.engine.assembly,
-    },
-    Row {
-        name: "solve",
-        indent: 1,
-        pick: |t| t.engine.solve,
-    },
-    Row {
-        name: "solver, rest",
-        indent: 1,
-        pick: |t| t.engine.solver_rest,
-    },
-    Row {
-        name: "ccd",
-        indent: 1,
-        pick: |t| t.engine.ccd,
-    },
-    Row {
-        name: "not in a counter",
-        indent: 1,
-        pick: |t| {
-            let e = &t.engine;
-            let counted = e.user_changes
-                + e.broad_phase
-                + e.narrow_phase
-                + e.islands
-                + e.body_update
-                + e.assembly
-                + e.solve
-                + e.solver_rest
-                + e.ccd;
-            t.engine_step.saturating_sub(counted)
-        },
-    },
-    Row {
-        name: "readback",
-        indent: 0,
-        pick: |t| t.readback,
-    },
-    Row {
-        name: "log ticks",
-        indent: 0,
-        pick: |t| t.log,
-    },
-    Row {
-        name: "observer",
-        indent: 0,
-        pick: |t| t.observer,
-    },
+const ROWS: &[(&str, usize, Pick)] = &[
+    ("control ticks", 0, |t| t.control),
+    ("actuators", 0, |t| t.actuate),
+    ("engine step", 0, |t| t.engine_step),
+    ("user changes", 1, |t| t.engine.user_changes),
+    ("broad phase", 1, |t| t.engine.broad_phase),
+    ("narrow phase", 1, |t| t.engine.narrow_phase),
+    ("islands", 1, |t| t.engine.islands),
+    ("body update", 1, |t| t.engine.body_update),
+    ("solver assembly", 1, |t| t.engine.assembly),
+    ("solve", 1, |t| t.engine.solve),
+    ("solver, rest", 1, |t| t.engine.solver_rest),
+    ("ccd", 1, |t| t.engine.ccd),
+    ("not in a counter", 1, |t| {
+        t.engine_step.saturating_sub(engine_counted(&t.engine))
+    }),
+    ("readback", 0, |t| t.readback),
+    ("log ticks", 0, |t| t.log),
+    ("observer", 0, |t| t.observer),
 ];
+
+/// The engine's step as its counters account for it.
+fn engine_counted(e: &EngineTimes) -> Duration {
+    e.user_changes
+        + e.broad_phase
+        + e.narrow_phase
+        + e.islands
+        + e.body_update
+        + e.assembly
+        + e.solve
+        + e.solver_rest
+        + e.ccd
+}
 
 fn loop_total(t: &StageTimes) -> Duration {
     t.control + t.actuate + t.engine_step + t.readback + t.log + t.observer
@@ -149,11 +85,11 @@ pub fn table(title: &str, runs: &[StageTimes]) -> Vec<String> {
         runs.len(),
         runs.first().map_or(0, |t| t.steps)
     )];
-    for row in ROWS {
-        let us = median(runs.iter().map(|t| per_step(t, (row.pick)(t))).collect());
+    for (name, indent, pick) in ROWS {
+        let us = median(runs.iter().map(|t| per_step(t, pick(t))).collect());
         lines.push(format!(
             "  {:<w$}{us:>8.2}  {:>5.1} %",
-            format!("{}{}", "  ".repeat(row.indent), row.name),
+            format!("{}{name}", "  ".repeat(*indent)),
             100.0 * us / total.max(1e-12),
             w = 22
         ));
