@@ -51,16 +51,6 @@ import tomllib
 CONTOUR_GAIN = 0.3
 CONTOUR_MAX_RAD = 0.035
 
-TYRES = [
-    "w1_left_front",
-    "w2_right_front",
-    "w3_left_middle",
-    "w4_right_middle",
-    "w5_left_rear",
-    "w6_right_rear",
-]
-
-
 def s_curve_speed(t, speed, accel, jerk):
     """The scenario's target speed at t: the simulator's S-curve from rest."""
     t = max(t, 0.0)
@@ -147,9 +137,12 @@ def rollout(model_path, scenario_path, steps):
     # Driving: the brakes off for the whole run.
     m.opt.disableactuator = 1 << 2
     act = lambda name: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, name)
-    drives = [act(f"drive_{t}") for t in TYRES]
+    # The tyres in tyre order (w1 to w6), as the export names them: each spins on `<tyre>_spin`.
+    joints = (mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, j) for j in range(m.njnt))
+    tyres = sorted(n[: -len("_spin")] for n in joints if n and n.endswith("_spin"))
+    drives = [act(f"drive_{t}") for t in tyres]
     steer = act("waist_yaw")
-    spin = [m.jnt_dofadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, f"{t}_spin")] for t in TYRES]
+    spin = [m.jnt_dofadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, f"{t}_spin")] for t in tyres]
     root = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "rear_frame")
     drive = Drive(m, dt)
     speed_m_s, accel, jerk = man["speed_m_s"], man["accel_m_s2"], man["jerk_m_s3"]

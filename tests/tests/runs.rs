@@ -162,28 +162,6 @@ fn a_rollover_ends_the_run_after_the_grace_period_with_the_extremes_taken_before
     }
 }
 
-/// Keeps what a run's stages took (`chassis-sim bench --stages` is such an observer).
-#[derive(Default)]
-struct StageTimer(Option<sim::run::StageTimes>);
-
-impl sim::run::RunObserver for StageTimer {
-    fn on_start(&mut self, _: &sim::run::RunStart<'_>) -> Result<(), sim::run::ObserverError> {
-        Ok(())
-    }
-    fn on_log_tick(&mut self, _: &sim::run::LogTick<'_>) -> Result<(), sim::run::ObserverError> {
-        Ok(())
-    }
-    fn on_finish(&mut self, _: &sim::metrics::Summary) -> Result<(), sim::run::ObserverError> {
-        Ok(())
-    }
-    fn times_stages(&self) -> bool {
-        true
-    }
-    fn on_stage_times(&mut self, times: &sim::run::StageTimes) {
-        self.0 = Some(times.clone());
-    }
-}
-
 /// Timing a run's stages reads clocks and nothing else: the same bits as the run untimed, every
 /// step after t = 0 counted, the stages' times within the run's wall time, and the engine's own
 /// stages inside its step.
@@ -191,7 +169,7 @@ impl sim::run::RunObserver for StageTimer {
 fn a_run_timed_by_stage_is_the_same_run() {
     let s = scenario(PARK, &["manoeuvre.duration_s=1.5".into()]);
     let plain = run(&s, "chassis_runs_stages_plain");
-    let mut timer = StageTimer::default();
+    let mut timer = sim::run::StageTimer::default();
     let controller = s
         .controller
         .build(std::path::Path::new("."))
@@ -202,9 +180,9 @@ fn a_run_timed_by_stage_is_the_same_run() {
         .expect("the run starts");
     let wall = started.elapsed();
     assert_eq!(timed.result_hash, plain.result_hash);
-    let t = timer.0.expect("the observer asked for the stage times");
+    let t = timer.times.expect("the observer asked for the stage times");
     assert_eq!(t.steps, timed.steps);
-    let stages = t.settle + t.control + t.actuate + t.engine_step + t.readback + t.log + t.observer;
+    let stages = t.settle + t.in_loop();
     assert!(stages <= wall, "{stages:?} in stages, {wall:?} in all");
     assert!(t.engine_step > t.actuate, "{t:?}");
     let e = t.engine;

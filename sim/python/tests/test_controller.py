@@ -3,6 +3,7 @@ bit; what happens when the controller raises, answers nonsense, or the user pres
 
 import dataclasses
 import threading
+import time
 
 import pytest
 
@@ -136,8 +137,6 @@ def test_the_interpreter_is_released_while_stepping():
 
     t = threading.Thread(target=count)
     t.start()
-    import time
-
     try:
         start = time.perf_counter()
         chassis_sim.run(PID_CASE)

@@ -56,7 +56,7 @@ use std::time::Instant;
 pub use failure::Divergence;
 pub use observe::{Both, LogTick, NoObserver, ObserverError, RunObserver, RunStart};
 pub use prepare::{PrepareError, Prepared, load_chassis, prepare};
-pub use profile::{EngineTimes, StageTimes};
+pub use profile::{EngineTimes, StageTimer, StageTimes};
 pub use world::World;
 
 pub use crate::record::SCENARIO_FILE;

@@ -90,6 +90,23 @@ pub struct Joint {
     pub armature: f64,
 }
 
+impl Joint {
+    /// A joint through the body's origin with its coordinate zero as assembled: no range, no
+    /// spring, no damper, no armature.
+    fn new(name: String, kind: JointKind, axis: Vector3<f64>) -> Self {
+        Self {
+            name,
+            kind,
+            axis,
+            reference: 0.0,
+            range: None,
+            stiffness: 0.0,
+            damping: 0.0,
+            armature: 0.0,
+        }
+    }
+}
+
 /// One cylinder: a force element between its base on the parent and its rod end on the leg.
 #[derive(Debug, Clone)]
 pub struct Cylinder {
@@ -282,60 +299,39 @@ fn body(
             sites.push((format!("{}_rod", cylinder_name(*c)), rod_end));
         }
     }
+    let frame_box = |f: &chassis_model::description::FrameBody| Shape::Box {
+        centre_m: f.box_center_m,
+        half_extents_m: f.box_half_extents_m,
+    };
     let (joints, shape) = match id {
-        BodyId::RearFrame | BodyId::FrontFrame => {
-            let frame = if id == BodyId::RearFrame {
-                &d.rear_frame
-            } else {
-                &d.front_frame
-            };
-            let shape = Shape::Box {
-                centre_m: frame.box_center_m,
-                half_extents_m: frame.box_half_extents_m,
-            };
-            let joints = if id == BodyId::RearFrame {
-                vec![free_joint()]
-            } else {
-                waist_joints(world, pose)
-            };
-            (joints, Some(shape))
+        BodyId::RearFrame => {
+            let free = Joint::new("rear_frame_free".into(), JointKind::Free, Vector3::zeros());
+            (vec![free], Some(frame_box(&d.rear_frame)))
         }
+        BodyId::FrontFrame => (waist_joints(world, pose), Some(frame_box(&d.front_frame))),
         BodyId::Leg(c) => {
             let m = chassis.mechanism(c.kind);
             let hinge = Joint {
-                name: swing_joint(c),
-                kind: JointKind::Hinge,
-                axis: Kinematics::hinge_axis(c),
                 reference: pose.swing(c),
                 range: Some([m.swing_min_rad, m.swing_max_rad]),
-                stiffness: 0.0,
-                damping: 0.0,
                 armature: d.hydraulics.hinge_armature_kg_m2,
+                ..Joint::new(swing_joint(c), JointKind::Hinge, Kinematics::hinge_axis(c))
             };
             (vec![hinge], None)
         }
         BodyId::Wheel(t) => {
             let travel = f64::from(model.tyre_travel_m);
             let radial = Joint {
-                name: radial_joint(t),
-                kind: JointKind::Slide,
-                axis: tyre_radial_axis(config, t),
-                reference: 0.0,
                 range: Some([-travel, travel]),
                 stiffness: f64::from(model.tyre_stiffness_n_m),
                 damping: f64::from(model.tyre_damping_n_s_m),
-                armature: 0.0,
+                ..Joint::new(
+                    radial_joint(t),
+                    JointKind::Slide,
+                    tyre_radial_axis(config, t),
+                )
             };
-            let spin = Joint {
-                name: spin_joint(t),
-                kind: JointKind::Hinge,
-                axis: Vector3::y(),
-                reference: 0.0,
-                range: None,
-                stiffness: 0.0,
-                damping: 0.0,
-                armature: 0.0,
-            };
+            let spin = Joint::new(spin_joint(t), JointKind::Hinge, Vector3::y());
             let shape = Shape::Sphere {
                 radius_m: chassis.wheel_radius(),
             };
@@ -362,19 +358,6 @@ fn body(
     }
 }
 
-fn free_joint() -> Joint {
-    Joint {
-        name: "rear_frame_free".into(),
-        kind: JointKind::Free,
-        axis: Vector3::zeros(),
-        reference: 0.0,
-        range: None,
-        stiffness: 0.0,
-        damping: 0.0,
-        armature: 0.0,
-    }
-}
-
 /// The waist's hinges, yaw then pitch then roll, each one the simulator does not lock.
 fn waist_joints(world: &World<'_>, pose: &Pose) -> Vec<Joint> {
     let at = [
@@ -388,14 +371,13 @@ fn waist_joints(world: &World<'_>, pose: &Pose) -> Vec<Joint> {
         .zip(at)
         .filter_map(|(((name, axis), range), reference)| {
             range.map(|r| Joint {
-                name: format!("waist_{name}"),
-                kind: JointKind::Hinge,
-                axis: Vector3::from(*axis),
                 reference,
                 range: Some(r),
-                stiffness: 0.0,
-                damping: 0.0,
-                armature: 0.0,
+                ..Joint::new(
+                    format!("waist_{name}"),
+                    JointKind::Hinge,
+                    Vector3::from(*axis),
+                )
             })
         })
         .collect()

@@ -3,7 +3,9 @@
 //! brakes as actuators, and comments saying what each element carries over from the simulator
 //! and what it approximates.
 
-use super::machine::{Body, Cylinder, JointKind, Machine, Servo, Shape, spin_joint};
+use super::machine::{
+    Body, Cylinder, Joint, JointKind, Machine, Servo, Shape, cylinder_name, spin_joint,
+};
 use super::xml::{Attr, Xml, exact, list, num, single};
 use chassis_model::{BodyId, Tyre};
 use nalgebra::{Isometry3, UnitQuaternion};
@@ -108,14 +110,15 @@ What has no counterpart here, and how it is approximated (each element says more
 }
 
 fn option(x: &mut Xml, m: &Machine) {
-    x.comment(
+    x.comment(&format!(
         "The scenarios' default step. implicitfast: the damping of the tyres, the cylinders, the\n\
-         steering and the brakes (up to 1e6 N·m·s/rad on a 0.55 kg·m² wheel) integrated\n\
-         implicitly, as the engine's joint motors are; stiffnesses stay explicit. The elliptic\n\
-         cone is the engine's circular friction limit; with the pyramidal one the lightly loaded\n\
-         uphill tyres of the machine parked across a 30° slope chattered (a tyre unloaded in one\n\
-         step of 25).",
-    );
+         steering and the brakes (up to {kv} N·m·s/rad on a wheel) integrated implicitly, as\n\
+         the engine's joint motors are; stiffnesses stay explicit. The elliptic cone is the\n\
+         engine's circular friction limit; with the pyramidal one the lightly loaded uphill tyres\n\
+         of the shipped machine parked across a 30° slope chattered (a tyre unloaded in one step\n\
+         of 25).",
+        kv = single(m.brakes.stopping_damping_n_m_s_rad),
+    ));
     x.empty(
         "option",
         &[
@@ -162,7 +165,7 @@ fn custom(x: &mut Xml, m: &Machine) {
         numbers.push((format!("{}_max_rate_rad_s", s.name), s.max_rate_rad_s));
     }
     for c in &m.cylinders {
-        let n = super::machine::cylinder_name(c.id);
+        let n = cylinder_name(c.id);
         numbers.push((format!("{n}_assembled_length_m"), c.assembled_length_m));
         numbers.push((
             format!("{n}_valve_time_constant_s"),
@@ -316,7 +319,7 @@ fn tyre_note(m: &Machine, t: Tyre) -> String {
     )
 }
 
-fn joint(x: &mut Xml, j: &super::machine::Joint) {
+fn joint(x: &mut Xml, j: &Joint) {
     if j.kind == JointKind::Free {
         x.empty("freejoint", &[a("name", j.name.clone())]);
         return;
@@ -378,10 +381,7 @@ fn tendons(x: &mut Xml, m: &Machine) {
     for c in &m.cylinders {
         x.open(
             "spatial",
-            &[
-                a("name", super::machine::cylinder_name(c.id)),
-                a("width", "0.02"),
-            ],
+            &[a("name", cylinder_name(c.id)), a("width", "0.02")],
         );
         x.empty("site", &[a("site", c.base_site.clone())]);
         x.empty("site", &[a("site", c.rod_site.clone())]);
@@ -484,8 +484,8 @@ fn cylinder(x: &mut Xml, c: &Cylinder) {
     x.empty(
         "general",
         &[
-            a("name", super::machine::cylinder_name(c.id)),
-            a("tendon", super::machine::cylinder_name(c.id)),
+            a("name", cylinder_name(c.id)),
+            a("tendon", cylinder_name(c.id)),
             a("gaintype", "fixed"),
             a("biastype", "affine"),
             a("gainprm", exact(k)),

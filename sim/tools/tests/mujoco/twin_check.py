@@ -21,14 +21,12 @@ import sys
 import mujoco
 import numpy as np
 
-TYRES = [
-    "w1_left_front",
-    "w2_right_front",
-    "w3_left_middle",
-    "w4_right_middle",
-    "w5_left_rear",
-    "w6_right_rear",
-]
+
+def tyres(m):
+    """The tyres' names in tyre order (w1 to w6), as the export names them: each wheel the body
+    that spins on a joint `<tyre>_spin`."""
+    names = (mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, j) for j in range(m.njnt))
+    return sorted(n[: -len("_spin")] for n in names if n and n.endswith("_spin"))
 
 
 def load(path):
@@ -39,7 +37,7 @@ def load(path):
 
 
 def tyre_geoms(m):
-    return [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, t) for t in TYRES]
+    return [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, t) for t in tyres(m)]
 
 
 def tyre_loads(m, d, geoms):
@@ -71,7 +69,7 @@ def check_loads(path, sim_loads, settle_s, park_s, mean_s, tol):
     ok = True
     print(f"loads parked on level ground, N (the mean of the last {mean_s} s of {park_s} s)")
     print(f"{'tyre':>4} {'chassis-sim':>12} {'mujoco':>10} {'diff':>8}")
-    for k, name in enumerate(TYRES):
+    for k in range(6):
         rel = (twin[k] - sim_loads[k]) / sim_loads[k]
         ok &= abs(rel) <= tol
         print(f"{k + 1:>4} {sim_loads[k]:>12.1f} {twin[k]:>10.1f} {100 * rel:>+7.2f}%")
@@ -143,7 +141,7 @@ def check_tilt(path, sim_tip_deg, slope_deg, rate_deg_s, hold_s, settle_s, max_t
     tilt = math.radians(slope_deg)
     # The plane rises to the left: its normal leans to -y.
     n = np.array([0.0, -math.sin(tilt), math.cos(tilt)])
-    wheels = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, t) for t in TYRES]
+    wheels = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, t) for t in tyres(m)]
     root = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "rear_frame")
     mass = float(np.sum(m.body_mass))
     log_every = round(0.01 / dt)

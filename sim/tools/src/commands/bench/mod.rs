@@ -74,7 +74,7 @@ pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
     let mut staged_recorded = Vec::new();
     if args.stages {
         for _ in 0..args.runs.max(1) {
-            let mut timer = stages::StageTimer::default();
+            let mut timer = sim::run::StageTimer::default();
             sim::run::prepare(None, &args.set)?.run(&dir, &mut timer)?;
             staged.extend(timer.times);
             if args.recording {
@@ -82,7 +82,7 @@ pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
                     rrd: Some(dir.join("bench.rrd")),
                     ..Default::default()
                 };
-                let mut timer = stages::StageTimer::default();
+                let mut timer = sim::run::StageTimer::default();
                 let prepared = sim::run::prepare(None, &args.set)?;
                 sim_tools::visual::run_recorded_with(prepared, &dir, &targets, &mut timer)?;
                 staged_recorded.extend(timer.times);
