@@ -54,9 +54,9 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 pub use failure::Divergence;
-pub use observe::{Both, LogTick, NoObserver, ObserverError, RunObserver, RunStart};
+pub use observe::{Both, LogTick, NoObserver, ObserverError, RunObserver, RunStart, StageTimer};
 pub use prepare::{PrepareError, Prepared, load_chassis, prepare};
-pub use profile::{EngineTimes, StageTimer, StageTimes};
+pub use profile::{EngineTimes, StageTimes};
 pub use world::World;
 
 pub use crate::record::SCENARIO_FILE;

@@ -127,3 +127,27 @@ impl RunObserver for Both<'_> {
         self.1.on_stage_times(times);
     }
 }
+
+/// An observer that asks the loop for its stage times and keeps them (a benchmark's).
+#[derive(Debug, Default)]
+pub struct StageTimer {
+    pub times: Option<StageTimes>,
+}
+
+impl RunObserver for StageTimer {
+    fn on_start(&mut self, _: &RunStart<'_>) -> Result<(), ObserverError> {
+        Ok(())
+    }
+    fn on_log_tick(&mut self, _: &LogTick<'_>) -> Result<(), ObserverError> {
+        Ok(())
+    }
+    fn on_finish(&mut self, _: &Summary) -> Result<(), ObserverError> {
+        Ok(())
+    }
+    fn times_stages(&self) -> bool {
+        true
+    }
+    fn on_stage_times(&mut self, times: &StageTimes) {
+        self.times = Some(times.clone());
+    }
+}

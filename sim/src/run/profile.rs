@@ -5,8 +5,6 @@
 //! ([`super::RunObserver::times_stages`]): then one clock reading at each stage boundary, and
 //! the engine's counters on and read after each of its steps.
 
-use super::observe::{LogTick, ObserverError, RunObserver, RunStart};
-use crate::metrics::Summary;
 use rapier3d::counters::Counters;
 use std::time::{Duration, Instant};
 
@@ -39,30 +37,6 @@ impl StageTimes {
     /// The stages of the steps after t = 0, together (the settling apart).
     pub fn in_loop(&self) -> Duration {
         self.control + self.actuate + self.engine_step + self.readback + self.log + self.observer
-    }
-}
-
-/// An observer that asks the loop for its stage times and keeps them (a benchmark's).
-#[derive(Debug, Default)]
-pub struct StageTimer {
-    pub times: Option<StageTimes>,
-}
-
-impl RunObserver for StageTimer {
-    fn on_start(&mut self, _: &RunStart<'_>) -> Result<(), ObserverError> {
-        Ok(())
-    }
-    fn on_log_tick(&mut self, _: &LogTick<'_>) -> Result<(), ObserverError> {
-        Ok(())
-    }
-    fn on_finish(&mut self, _: &Summary) -> Result<(), ObserverError> {
-        Ok(())
-    }
-    fn times_stages(&self) -> bool {
-        true
-    }
-    fn on_stage_times(&mut self, times: &StageTimes) {
-        self.times = Some(times.clone());
     }
 }
 
