@@ -21,9 +21,11 @@
 //!   of the run and a divergence; the rollover also as a label in the scene
 //!   (`world/rollover`) and a point on the stability angles' plot.
 //!
-//! Temporal data is collected and sent in columns about every two simulated seconds, and once
-//! more at the end (also when the recorder is dropped on an error), which keeps the cost of the
-//! recording small. The file's footer is written when the recorder is closed or dropped.
+//! Temporal data is collected on the step loop's thread and handed, about every two simulated
+//! seconds and once more at the end (also when the recorder is dropped on an error), to the
+//! recorder's writer thread ([`writer`]), which sends it in columns: the loop's thread only
+//! collects. The events are logged by the loop's thread as they happen. The file's footer is
+//! written when the recorder is closed or dropped, after the writer has finished.
 //!
 //! Reproducible content: the recording id is a hash of the resolved scenario and the chassis
 //! description, and the `log_time`/`log_tick` timelines are off, so two recordings of the same
@@ -41,6 +43,7 @@ mod scene;
 pub mod sdk;
 pub mod series;
 mod shapes;
+mod writer;
 
 use self::sdk as rerun;
 use chassis_model::{Chassis, CylinderId};
@@ -112,6 +115,8 @@ pub enum VisualError {
     Spawn(rerun::SpawnError),
     #[error("recording: {0}")]
     Stream(rerun::RecordingStreamError),
+    #[error(transparent)]
+    Writer(writer::WriterError),
     #[error("the recording did not reach every target: {0}")]
     Flush(rerun::sink::SinkFlushError),
 }
@@ -208,8 +213,9 @@ struct Run {
     force_scale_n: Option<f64>,
     /// Logged steps per 3D frame.
     frame_every: u64,
-    /// Logged steps per flush.
+    /// Logged steps per hand-over to the writer.
     flush_every: u64,
+    writer: writer::Writer,
     ticks: u64,
     row: Vec<f64>,
     last_time_s: f64,
@@ -268,18 +274,31 @@ impl Recorder {
 
     /// Send what is left, wait until every target has it, and close: the file gets its footer.
     pub fn close(mut self) -> Result<(), VisualError> {
-        self.flush().map_err(VisualError::Stream)?;
+        self.finish_writing().map_err(VisualError::Writer)?;
         self.rec.flush_blocking().map_err(VisualError::Flush)?;
         Ok(())
     }
 
-    fn flush(&mut self) -> rerun::RecordingStreamResult<()> {
+    /// Hand what was collected since the last hand-over to the writer.
+    fn flush(&mut self) -> Result<(), writer::WriterError> {
         if let Some(run) = &mut self.run {
-            run.frames.flush(&self.rec, &run.scene)?;
-            run.series.flush(&self.rec)?;
-            run.overlay.flush(&self.rec)?;
+            let batch = writer::Batch {
+                frames: std::mem::replace(&mut run.frames, scene::SceneBuffer::new(&run.scene)),
+                series: run.series.take(),
+                overlay: std::mem::take(&mut run.overlay),
+            };
+            run.writer.send(batch)?;
         }
         Ok(())
+    }
+
+    /// Hand over what is left and wait until the writer has it in the stream.
+    fn finish_writing(&mut self) -> Result<(), writer::WriterError> {
+        self.flush()?;
+        match &mut self.run {
+            Some(run) => run.writer.finish(),
+            None => Ok(()),
+        }
     }
 
     fn event(&self, time_s: f64, level: &str, text: String) -> rerun::RecordingStreamResult<()> {
@@ -402,7 +421,7 @@ fn grpc_sink(url: &str) -> Result<rerun::sink::GrpcSink, VisualError> {
 /// How long a viewer has to answer `--connect` or `--spawn` before the run is refused.
 pub const VIEWER_CONNECT_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(5);
 
-fn boxed(e: rerun::RecordingStreamError) -> ObserverError {
+fn boxed(e: impl std::error::Error + Send + Sync + 'static) -> ObserverError {
     Box::new(e)
 }
 
@@ -427,6 +446,7 @@ impl RunObserver for Recorder {
         overlay::OverlayBuffer::log_format(rec).map_err(boxed)?;
         series.log_names(rec).map_err(boxed)?;
         let scene = scene::SceneConfig::new(start.chassis, start.terrain);
+        let writer = writer::Writer::start(rec, scene.clone()).map_err(boxed)?;
         self.run = Some(Run {
             frames: scene::SceneBuffer::new(&scene),
             scene,
@@ -435,6 +455,7 @@ impl RunObserver for Recorder {
             force_scale_n: None,
             frame_every,
             flush_every,
+            writer,
             ticks: 0,
             row: Vec::with_capacity(start.columns.len()),
             last_time_s: 0.0,
@@ -489,7 +510,7 @@ impl RunObserver for Recorder {
 impl Drop for Recorder {
     /// A run that stopped on an error still leaves everything it logged, and the file's footer.
     fn drop(&mut self) {
-        let _ = self.flush();
+        let _ = self.finish_writing();
     }
 }
 

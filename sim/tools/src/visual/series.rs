@@ -217,6 +217,15 @@ impl SeriesBuffer {
         }
     }
 
+    /// The rows collected, as a buffer of their own; this one is left empty, its groups kept.
+    pub fn take(&mut self) -> Self {
+        Self {
+            groups: self.groups.clone(),
+            times: std::mem::take(&mut self.times),
+            values: self.values.iter_mut().map(std::mem::take).collect(),
+        }
+    }
+
     pub fn flush(&mut self, rec: &RecordingStream) -> rerun::RecordingStreamResult<()> {
         if self.times.is_empty() {
             return Ok(());
