@@ -64,6 +64,11 @@ impl<'a> World<'a> {
         p.warmstart_joints = true;
         p.num_internal_pgs_iterations = scenario.timing.pgs_iterations as usize;
         p.friction_in_bias_pass = crate::vehicle::FRICTION_IN_BIAS_PASS;
+        // No continuous collision detection: nothing here moves far enough in a step to pass
+        // through what it would hit (a tyre at 9 m/s moves 2.3 cm per 2.5 ms step), and the
+        // engine's automatic CCD of fast bodies never acted in any shipped scenario or the paper
+        // sweep (the same result hashes with it off); its checks cost 4 % of a step.
+        p.max_ccd_substeps = 0;
         insert_ground(&terrain, &mut physics.bodies, &mut physics.colliders);
 
         let mut pose = Pose::nominal(chassis);
