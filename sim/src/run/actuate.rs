@@ -175,6 +175,8 @@ impl World<'_> {
                 }
                 (BrakeMode::Parked, _) => Brake::Stopping,
             };
+            let deflection = readout::tyre_deflection_m(&self.physics, &self.vehicle, t);
+            inputs::set_tyre_travel_stop(&mut self.physics, &self.vehicle, t, deflection);
             // The capacity moves with the brakes' lag: set every step they are on.
             if self.brakes[i] != before || self.brakes[i] != Brake::Released {
                 inputs::set_brake(
@@ -209,6 +211,7 @@ impl World<'_> {
                 stiffness_n_m_rad: out.stiffness_n_m * arm * arm,
                 damping_n_m_s_rad: out.damping_n_s_m * arm * arm,
                 max_torque_n_m: out.force_bound_n(length) * arm,
+                swing_rad: swing,
             };
             inputs::set_cylinder(&mut self.physics, &self.vehicle, i, &spring);
         }

@@ -152,3 +152,99 @@ fn physics_bodies_sit_where_the_product_of_exponentials_puts_them() {
         }
     }
 }
+
+/// The stops' rows are left out of a step while a joint is clear of both ends of its range
+/// (`vehicle::inputs`), and that changes nothing: the machine with its cylinders driving the legs
+/// onto their stops and back, and the same machine with every stop's row put back before each
+/// step, stay the same to the bit, on the stops and off them.
+#[test]
+fn leaving_the_stops_rows_out_clear_of_the_ends_changes_nothing() {
+    use controllers::CylinderCommand;
+    let chassis = Chassis::default_asset().expect("shipped chassis");
+    let mut left_out = park(&chassis, None);
+    let mut all_rows = park(&chassis, None);
+    let built: Vec<_> = all_rows
+        .w
+        .physics
+        .impulse_joints
+        .iter()
+        .map(|(h, j)| (h, j.data.limit_axes))
+        .collect();
+    let (mut rows_left_out, mut on_a_stop) = (0_usize, 0_usize);
+    for step in 0..2000 {
+        // Out for 2 s, in for 3 s.
+        let rate = if step < 800 { 0.15 } else { -0.15 };
+        let mut command = Command::hold();
+        for id in chassis_model::CylinderId::ALL {
+            command.set(id, CylinderCommand::Rate { m_s: rate });
+        }
+        for (p, put_back) in [(&mut left_out, false), (&mut all_rows, true)] {
+            p.w.drive_wheels(&p.model, None, p.dt);
+            let w = &mut p.w;
+            inputs::set_articulation(
+                &mut w.physics,
+                &w.vehicle,
+                &p.model,
+                &w.joints,
+                p.articulation_rad,
+            );
+            p.w.actuate_cylinders(&command, p.dt);
+            if put_back {
+                for (h, axes) in &built {
+                    if let Some(j) = p.w.physics.impulse_joints.get_mut(*h, false) {
+                        j.data.limit_axes |= *axes;
+                    }
+                }
+            } else {
+                rows_left_out += built
+                    .iter()
+                    .map(|(h, axes)| {
+                        let now =
+                            p.w.physics
+                                .impulse_joints
+                                .get(*h)
+                                .expect("joint")
+                                .data
+                                .limit_axes;
+                        (axes.bits() & !now.bits()).count_ones() as usize
+                    })
+                    .sum::<usize>();
+            }
+            p.w.physics.step();
+            p.w.observe_cylinders();
+            p.w.after_step(p.dt);
+        }
+        on_a_stop += usize::from(
+            all_rows
+                .w
+                .physics
+                .impulse_joints
+                .iter()
+                .any(|(_, j)| j.data.limits.iter().any(|l| l.impulse != 0.0)),
+        );
+        for (b, (_, h)) in left_out
+            .w
+            .vehicle
+            .bodies
+            .iter()
+            .zip(&all_rows.w.vehicle.bodies)
+        {
+            let (pa, pb) = (
+                left_out.w.physics.bodies[b.1].position(),
+                all_rows.w.physics.bodies[*h].position(),
+            );
+            assert!(
+                pa.translation.to_array() == pb.translation.to_array()
+                    && pa.rotation.to_array() == pb.rotation.to_array(),
+                "step {step}: {:?} differs",
+                b.0
+            );
+        }
+    }
+    assert!(rows_left_out > 0, "no stop's row was ever left out");
+    assert!(
+        on_a_stop > 100,
+        "the legs were on a stop for {on_a_stop} steps only"
+    );
+    eprintln!("rows left out: {rows_left_out}, steps on a stop: {on_a_stop}");
+}

@@ -68,6 +68,7 @@ pub fn set_articulation(
             roll_range.map(|r| r.map(|a| chain(yaw, pitch, a))),
         ),
     ];
+    let present = chain(yaw, pitch, roll);
     for (axis, index, ends) in limits {
         if let Some([lo, hi]) = ends {
             j.data.set_limits(
@@ -77,7 +78,31 @@ pub fn set_articulation(
                     limit_angle(&hi, index) as f32,
                 ],
             );
+            let at = limit_angle(&present, index) as f32;
+            stop_only_near_its_ends(&mut j.data, axis, at, STOP_CLEARANCE_RAD);
         }
+    }
+}
+
+/// A stop's row is left out of a step while the joint is this far inside both of its ends and
+/// the stop carried nothing on the step before, rad: inside its range the engine's limit row has
+/// zero impulse bounds for the whole step (it is built from the poses at the step's start), so
+/// the step is the same without it, and the engine solves a row less. The margin covers the
+/// difference between the engine's measure of the angle and the readout's, which is far smaller.
+const STOP_CLEARANCE_RAD: f32 = 0.01;
+
+/// [`STOP_CLEARANCE_RAD`] for a linear stop (the tyres' radial travel), m.
+const STOP_CLEARANCE_M: f32 = 1e-3;
+
+/// The stop on `axis` solved only where it can act: see [`STOP_CLEARANCE_RAD`]. `at` is the
+/// joint's present coordinate on that axis, as its limits are given.
+fn stop_only_near_its_ends(data: &mut GenericJoint, axis: JointAxis, at: f32, clearance: f32) {
+    let stop = &data.limits[axis as usize];
+    let clear = at > stop.min + clearance && at < stop.max - clearance && stop.impulse == 0.0;
+    if clear {
+        data.limit_axes.remove(axis.into());
+    } else {
+        data.limit_axes |= axis.into();
     }
 }
 
@@ -91,6 +116,8 @@ pub struct HingeSpring {
     pub stiffness_n_m_rad: f64,
     pub damping_n_m_s_rad: f64,
     pub max_torque_n_m: f64,
+    /// The hinge's present swing, rad: the swing stops' row is solved only near a stop.
+    pub swing_rad: f64,
 }
 
 /// One cylinder's spring on its leg's hinge: an implicit spring-damper motor bounded by the
@@ -110,6 +137,12 @@ pub fn set_cylinder(world: &mut PhysicsWorld, vehicle: &Vehicle, index: usize, s
         );
         j.data
             .set_motor_max_force(JointAxis::AngX, s.max_torque_n_m as f32);
+        stop_only_near_its_ends(
+            &mut j.data,
+            JointAxis::AngX,
+            s.swing_rad as f32,
+            STOP_CLEARANCE_RAD,
+        );
     }
 }
 
@@ -126,6 +159,27 @@ pub fn set_wheel_torques(world: &mut PhysicsWorld, vehicle: &Vehicle, torque_n_m
         let torque = convert::vec(&(axle * torque_n_m[t.index()]));
         world.bodies[wheel].add_torque(torque, false);
         world.bodies[carrier].add_torque(-torque, false);
+    }
+}
+
+/// A tyre's radial travel stop, solved only near its ends ([`STOP_CLEARANCE_RAD`]);
+/// `deflection_m` is the tyre's present deflection ([`super::readout::tyre_deflection_m`]).
+pub fn set_tyre_travel_stop(
+    world: &mut PhysicsWorld,
+    vehicle: &Vehicle,
+    tyre: Tyre,
+    deflection_m: f64,
+) {
+    if let Some(j) = world
+        .impulse_joints
+        .get_mut(vehicle.wheels[tyre.index()], true)
+    {
+        stop_only_near_its_ends(
+            &mut j.data,
+            JointAxis::LinX,
+            deflection_m as f32,
+            STOP_CLEARANCE_M,
+        );
     }
 }
 

@@ -116,6 +116,20 @@ fn wheel_joint_frames<'w>(
     Some(([carrier, wheel], frames))
 }
 
+/// A tyre's radial deflection on its joint, m: the wheel's offset from its place on the carrier
+/// along the joint's radial axis (LinX, the frame's downward normal), as the engine's travel stop
+/// measures it.
+pub fn tyre_deflection_m(
+    world: &PhysicsWorld,
+    vehicle: &Vehicle,
+    tyre: chassis_model::Tyre,
+) -> f64 {
+    let Some((_, [f1, f2])) = wheel_joint_frames(world, vehicle, tyre) else {
+        return 0.0;
+    };
+    f64::from((f2.translation - f1.translation).dot(f1.rotation * Vector::X))
+}
+
 /// A wheel's spin angle on its carrier, rad in (−π, π], zero at assembly: the angle the
 /// engine's servo on the joint's AngY axis works with (twice the arcsine of the relative
 /// rotation's axle component, the rotation taken with a non-negative real part).
