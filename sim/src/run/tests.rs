@@ -248,3 +248,15 @@ fn leaving_the_stops_rows_out_clear_of_the_ends_changes_nothing() {
     );
     eprintln!("rows left out: {rows_left_out}, steps on a stop: {on_a_stop}");
 }
+
+/// The vehicle finds each of its fourteen bodies by its id, in the model's order.
+#[test]
+fn every_body_is_found_by_its_id() {
+    let chassis = Chassis::default_asset().expect("shipped chassis");
+    let p = park(&chassis, None);
+    let ids: Vec<BodyId> = p.w.vehicle.bodies.iter().map(|(id, _)| *id).collect();
+    assert_eq!(ids, BodyId::rigid());
+    for (id, handle) in &p.w.vehicle.bodies {
+        assert_eq!(p.w.vehicle.body(*id), *handle, "{id:?}");
+    }
+}

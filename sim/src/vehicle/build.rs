@@ -68,8 +68,19 @@ pub struct Vehicle {
 }
 
 impl Vehicle {
+    /// A body's handle: its place in [`BodyId::rigid`] order, which `bodies` follows. A
+    /// cylinder's barrel and rod are not bodies of the engine.
     pub fn body(&self, id: BodyId) -> RigidBodyHandle {
-        find_body(&self.bodies, id)
+        let slot = match id {
+            BodyId::RearFrame => 0,
+            BodyId::FrontFrame => 1,
+            BodyId::Leg(c) => 2 + c.index(),
+            BodyId::Wheel(t) => 2 + CylinderId::ALL.len() + t.index(),
+            BodyId::Barrel(_) | BodyId::Rod(_) => unreachable!("a cylinder has no body"),
+        };
+        let (placed, handle) = self.bodies[slot];
+        debug_assert_eq!(placed, id, "the bodies are in BodyId::rigid order");
+        handle
     }
 }
 
