@@ -371,3 +371,37 @@ fn the_staging_folder_of_a_killed_run_is_cleared_by_the_next() {
     }
     folder.commit().expect("commits");
 }
+
+/// Every kind of value the time series holds reads back from its text as the same bits.
+#[test]
+fn a_cell_reads_back_as_the_same_bits() {
+    let values = [
+        0.0,
+        -0.0,
+        1.0,
+        -9.08173618520598e-5,
+        8.437499999999999e-5,
+        1e-300,
+        f64::MIN_POSITIVE,
+        5e-324,
+        1e16,
+        1.2345678901234568e17,
+        f64::MAX,
+        9.0 / 7.0,
+        1340.1332694689495,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    ];
+    let mut cell = ryu::Buffer::new();
+    for v in values {
+        let back = super::parse_cell(cell.format(v)).expect("a number");
+        assert_eq!(
+            back.to_bits(),
+            v.to_bits(),
+            "{v:?} written as {}",
+            cell.format(v)
+        );
+    }
+    let nan = super::parse_cell(cell.format(f64::NAN)).expect("NaN");
+    assert!(nan.is_nan());
+}

@@ -3,7 +3,6 @@
 use super::RecordError;
 use super::columns::{metric_columns, metric_values};
 use crate::metrics::{Metrics, ResultHasher};
-use std::fmt::Write as _;
 use std::fs::File;
 use std::path::{Path, PathBuf};
 
@@ -16,9 +15,11 @@ pub const DEFAULT_FLUSH_EVERY_ROWS: u64 = 10;
 
 /// Writes the time series row by row, straight to its final path.
 ///
-/// Values are written with `{:?}`, Rust's shortest representation that parses back to the same
-/// bits (with an exponent for very small or large magnitudes; NaN as `NaN`, infinities as `inf`
-/// and `-inf`). The same values, in the same order, go into the [`ResultHasher`].
+/// Values are written by `ryu`: the shortest text that parses back to the same bits (with an
+/// exponent for very small or large magnitudes; NaN as `NaN`, infinities as `inf` and `-inf`),
+/// at about half the cost of `{:?}`, which wrote the same values before (its texts differ only
+/// in where the exponent starts). The same values, in the same order, go into the
+/// [`ResultHasher`].
 #[derive(Debug)]
 pub struct TimeseriesWriter {
     path: PathBuf,
@@ -30,7 +31,6 @@ pub struct TimeseriesWriter {
     rows: u64,
     flush_every_rows: u64,
     values: Vec<f64>,
-    cell: String,
 }
 
 impl TimeseriesWriter {
@@ -54,7 +54,6 @@ impl TimeseriesWriter {
             hasher: ResultHasher::new(),
             rows: 0,
             flush_every_rows: DEFAULT_FLUSH_EVERY_ROWS,
-            cell: String::new(),
         };
         let header = w.out.write_record(&w.columns);
         w.csv(header)?;
@@ -111,12 +110,11 @@ impl TimeseriesWriter {
     }
 
     fn write_values(&mut self, values: &[f64]) -> Result<(), RecordError> {
+        // Each number as the shortest text that reads back as the same number.
+        let mut cell = ryu::Buffer::new();
         for &v in values {
             self.hasher.update(v);
-            self.cell.clear();
-            // Writing to a String cannot fail.
-            let _ = write!(self.cell, "{v:?}");
-            let r = self.out.write_field(&self.cell);
+            let r = self.out.write_field(cell.format(v));
             self.csv(r)?;
         }
         let r = self.out.write_record(None::<&[u8]>);
@@ -245,7 +243,8 @@ impl Timeseries {
     }
 }
 
-/// A cell as the writer prints it (`{:?}`): any number, `NaN`, `inf` or `-inf`.
+/// A cell as the writer prints it (or as `{:?}` wrote it before): any number, `NaN`, `inf` or
+/// `-inf`.
 pub fn parse_cell(s: &str) -> Option<f64> {
     match s.trim() {
         "NaN" => Some(f64::NAN),
