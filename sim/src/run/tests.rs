@@ -39,20 +39,27 @@ fn park<'a>(chassis: &'a Chassis, manoeuvre: Option<&str>) -> Parked<'a> {
 impl Parked<'_> {
     fn run(&mut self, seconds: f64) {
         for _ in 0..(seconds / self.dt).round() as usize {
-            self.w.drive_wheels(&self.model, None, self.dt);
-            let w = &mut self.w;
-            inputs::set_articulation(
-                &mut w.physics,
-                &w.vehicle,
-                &self.model,
-                &w.joints,
-                self.articulation_rad,
-            );
-            self.w.actuate_cylinders(&Command::hold(), self.dt);
-            self.w.physics.step();
-            self.w.observe_cylinders();
-            self.w.after_step(self.dt);
+            self.step(&Command::hold(), |_| {});
         }
+    }
+
+    /// One step with the cylinders under `command`; `before_engine` sees the world with every
+    /// input set, just before the engine's step.
+    fn step(&mut self, command: &Command, before_engine: impl FnOnce(&mut World<'_>)) {
+        self.w.drive_wheels(&self.model, None, self.dt);
+        let w = &mut self.w;
+        inputs::set_articulation(
+            &mut w.physics,
+            &w.vehicle,
+            &self.model,
+            &w.joints,
+            self.articulation_rad,
+        );
+        self.w.actuate_cylinders(command, self.dt);
+        before_engine(&mut self.w);
+        self.w.physics.step();
+        self.w.observe_cylinders();
+        self.w.after_step(self.dt);
     }
 
     fn total_load(&self) -> f64 {
@@ -178,42 +185,28 @@ fn leaving_the_stops_rows_out_clear_of_the_ends_changes_nothing() {
         for id in chassis_model::CylinderId::ALL {
             command.set(id, CylinderCommand::Rate { m_s: rate });
         }
-        for (p, put_back) in [(&mut left_out, false), (&mut all_rows, true)] {
-            p.w.drive_wheels(&p.model, None, p.dt);
-            let w = &mut p.w;
-            inputs::set_articulation(
-                &mut w.physics,
-                &w.vehicle,
-                &p.model,
-                &w.joints,
-                p.articulation_rad,
-            );
-            p.w.actuate_cylinders(&command, p.dt);
-            if put_back {
-                for (h, axes) in &built {
-                    if let Some(j) = p.w.physics.impulse_joints.get_mut(*h, false) {
-                        j.data.limit_axes |= *axes;
-                    }
+        left_out.step(&command, |w| {
+            rows_left_out += built
+                .iter()
+                .map(|(h, axes)| {
+                    let now = w
+                        .physics
+                        .impulse_joints
+                        .get(*h)
+                        .expect("joint")
+                        .data
+                        .limit_axes;
+                    (axes.bits() & !now.bits()).count_ones() as usize
+                })
+                .sum::<usize>();
+        });
+        all_rows.step(&command, |w| {
+            for (h, axes) in &built {
+                if let Some(j) = w.physics.impulse_joints.get_mut(*h, false) {
+                    j.data.limit_axes |= *axes;
                 }
-            } else {
-                rows_left_out += built
-                    .iter()
-                    .map(|(h, axes)| {
-                        let now =
-                            p.w.physics
-                                .impulse_joints
-                                .get(*h)
-                                .expect("joint")
-                                .data
-                                .limit_axes;
-                        (axes.bits() & !now.bits()).count_ones() as usize
-                    })
-                    .sum::<usize>();
             }
-            p.w.physics.step();
-            p.w.observe_cylinders();
-            p.w.after_step(p.dt);
-        }
+        });
         on_a_stop += usize::from(
             all_rows
                 .w
@@ -246,7 +239,6 @@ fn leaving_the_stops_rows_out_clear_of_the_ends_changes_nothing() {
         on_a_stop > 100,
         "the legs were on a stop for {on_a_stop} steps only"
     );
-    eprintln!("rows left out: {rows_left_out}, steps on a stop: {on_a_stop}");
 }
 
 /// The vehicle finds each of its fourteen bodies by its id, in the model's order.
