@@ -74,10 +74,18 @@ impl<'a> LogTick<'a> {
 ///
 /// An observer that answers [`Self::times_stages`] with `true` is given the run's
 /// [`StageTimes`] before [`Self::on_finish`] (a benchmark's; the clock reads cost a little).
+///
+/// Every method does nothing unless an observer says otherwise.
 pub trait RunObserver {
-    fn on_start(&mut self, start: &RunStart<'_>) -> Result<(), ObserverError>;
-    fn on_log_tick(&mut self, tick: &LogTick<'_>) -> Result<(), ObserverError>;
-    fn on_finish(&mut self, summary: &Summary) -> Result<(), ObserverError>;
+    fn on_start(&mut self, _start: &RunStart<'_>) -> Result<(), ObserverError> {
+        Ok(())
+    }
+    fn on_log_tick(&mut self, _tick: &LogTick<'_>) -> Result<(), ObserverError> {
+        Ok(())
+    }
+    fn on_finish(&mut self, _summary: &Summary) -> Result<(), ObserverError> {
+        Ok(())
+    }
     /// Whether the loop should time its stages for this observer.
     fn times_stages(&self) -> bool {
         false
@@ -90,17 +98,7 @@ pub trait RunObserver {
 #[derive(Debug, Clone, Copy, Default)]
 pub struct NoObserver;
 
-impl RunObserver for NoObserver {
-    fn on_start(&mut self, _: &RunStart<'_>) -> Result<(), ObserverError> {
-        Ok(())
-    }
-    fn on_log_tick(&mut self, _: &LogTick<'_>) -> Result<(), ObserverError> {
-        Ok(())
-    }
-    fn on_finish(&mut self, _: &Summary) -> Result<(), ObserverError> {
-        Ok(())
-    }
-}
+impl RunObserver for NoObserver {}
 
 /// Two observers told the same, the first before the second (a recorder and a caller's own).
 #[allow(missing_debug_implementations)] // observers need not be Debug
@@ -135,15 +133,6 @@ pub struct StageTimer {
 }
 
 impl RunObserver for StageTimer {
-    fn on_start(&mut self, _: &RunStart<'_>) -> Result<(), ObserverError> {
-        Ok(())
-    }
-    fn on_log_tick(&mut self, _: &LogTick<'_>) -> Result<(), ObserverError> {
-        Ok(())
-    }
-    fn on_finish(&mut self, _: &Summary) -> Result<(), ObserverError> {
-        Ok(())
-    }
     fn times_stages(&self) -> bool {
         true
     }
