@@ -94,16 +94,27 @@ const STOP_CLEARANCE_RAD: f32 = 0.01;
 /// [`STOP_CLEARANCE_RAD`] for a linear stop (the tyres' radial travel), m.
 const STOP_CLEARANCE_M: f32 = 1e-3;
 
-/// The stop on `axis` solved only where it can act: see [`STOP_CLEARANCE_RAD`]. `at` is the
-/// joint's present coordinate on that axis, as its limits are given.
-fn stop_only_near_its_ends(data: &mut GenericJoint, axis: JointAxis, at: f32, clearance: f32) {
+/// The joint's stop axes with the stop on `axis` solved only where it can act: see
+/// [`STOP_CLEARANCE_RAD`]. `at` is the joint's present coordinate on that axis, as its limits
+/// are given.
+fn stops_near_their_ends(
+    data: &GenericJoint,
+    axis: JointAxis,
+    at: f32,
+    clearance: f32,
+) -> JointAxesMask {
     let stop = &data.limits[axis as usize];
     let clear = at > stop.min + clearance && at < stop.max - clearance && stop.impulse == 0.0;
     if clear {
-        data.limit_axes.remove(axis.into());
+        data.limit_axes - axis.into()
     } else {
-        data.limit_axes |= axis.into();
+        data.limit_axes | axis.into()
     }
+}
+
+/// [`stops_near_their_ends`] applied to a joint being set.
+fn stop_only_near_its_ends(data: &mut GenericJoint, axis: JointAxis, at: f32, clearance: f32) {
+    data.limit_axes = stops_near_their_ends(data, axis, at, clearance);
 }
 
 /// One cylinder as the engine sees it: a spring-damper on its leg's hinge.
@@ -170,16 +181,21 @@ pub fn set_tyre_travel_stop(
     tyre: Tyre,
     deflection_m: f64,
 ) {
-    if let Some(j) = world
-        .impulse_joints
-        .get_mut(vehicle.wheels[tyre.index()], true)
+    // Nothing else sets this joint every step: it is touched only when its stop row changes.
+    let handle = vehicle.wheels[tyre.index()];
+    let Some(j) = world.impulse_joints.get(handle) else {
+        return;
+    };
+    let axes = stops_near_their_ends(
+        &j.data,
+        JointAxis::LinX,
+        deflection_m as f32,
+        STOP_CLEARANCE_M,
+    );
+    if axes != j.data.limit_axes
+        && let Some(j) = world.impulse_joints.get_mut(handle, true)
     {
-        stop_only_near_its_ends(
-            &mut j.data,
-            JointAxis::LinX,
-            deflection_m as f32,
-            STOP_CLEARANCE_M,
-        );
+        j.data.limit_axes = axes;
     }
 }
 
