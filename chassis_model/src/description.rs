@@ -27,6 +27,41 @@ pub struct ChassisDescription {
     pub drive: Drive,
     pub nominal_pose: NominalPose,
     pub tyres: Tyres,
+    /// How this machine departs from the one described above, for the values an engineer does
+    /// not know exactly (a sweep draws them as `chassis_set.variation.*`); none by default.
+    #[serde(default, skip_serializing_if = "Variation::is_nominal")]
+    pub variation: Variation,
+}
+
+/// The machine's departure from its description: the load's mass and the height of its centre
+/// of mass on the front frame. Applied once when the chassis is built
+/// ([`crate::Chassis::from_description`]): the description it holds then carries the changed
+/// masses and this section back at its default.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Variation {
+    /// The machine's total mass as a multiple of `full_load_mass_kg`. The difference is load:
+    /// it is shared between the two frames in proportion to their masses, each frame's mass and
+    /// moments of inertia scaled by one factor, its centre of mass where it was.
+    pub total_mass_scale: f64,
+    /// How far the front frame's centre of mass (where the front load rides) is raised, m.
+    pub front_cm_height_offset_m: f64,
+}
+
+impl Default for Variation {
+    fn default() -> Self {
+        Variation {
+            total_mass_scale: 1.0,
+            front_cm_height_offset_m: 0.0,
+        }
+    }
+}
+
+impl Variation {
+    /// Whether this is the machine as described.
+    pub fn is_nominal(&self) -> bool {
+        *self == Variation::default()
+    }
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -287,6 +287,7 @@ impl Chassis {
                 problems,
             });
         }
+        let desc = varied(desc);
         Ok(Self {
             rear_mechanism: rear_mechanism(&desc),
             front_mechanism: front_mechanism(&desc),
@@ -347,6 +348,27 @@ impl Chassis {
         let w = &self.desc.waist;
         [&w.yaw, &w.pitch, &w.roll]
     }
+}
+
+/// The description with its [`Variation`](crate::description::Variation) applied and reset: the
+/// load's difference shared between the frames in proportion to their masses (mass and moments
+/// scaled, centres of mass kept), the front frame's centre of mass raised, the full load the
+/// new total.
+fn varied(mut d: ChassisDescription) -> ChassisDescription {
+    let v = std::mem::take(&mut d.variation);
+    if v.is_nominal() {
+        return d;
+    }
+    let total = total_mass(&d);
+    let frames = d.rear_frame.inertial.mass_kg + d.front_frame.inertial.mass_kg;
+    let k = 1.0 + (v.total_mass_scale - 1.0) * total / frames;
+    for frame in [&mut d.rear_frame, &mut d.front_frame] {
+        frame.inertial.mass_kg *= k;
+        frame.inertial.inertia_kg_m2 = frame.inertial.inertia_kg_m2.map(|i| i * k);
+    }
+    d.front_frame.inertial.cm_m[2] += v.front_cm_height_offset_m;
+    d.full_load_mass_kg = total_mass(&d);
+    d
 }
 
 /// `set` laid over `base`: tables merged key by key, any other value replaced.
@@ -478,6 +500,39 @@ mod tests {
         // Ordering follows model order, as the index does.
         assert!(CylinderId::ALL.windows(2).all(|w| w[0] < w[1]));
         assert_eq!(Side::default(), Side::Left);
+    }
+
+    #[test]
+    fn a_varied_machine_carries_its_load_on_the_frames() {
+        let nominal = Chassis::load_with(None, &toml::Table::new()).expect("shipped chassis");
+        let set: toml::Table =
+            toml::from_str("[variation]\ntotal_mass_scale = 1.1\nfront_cm_height_offset_m = 0.05")
+                .expect("table");
+        let varied = Chassis::load_with(None, &set).expect("varied chassis");
+        let (n, v) = (nominal.description(), varied.description());
+        // The total is the scaled one, and the full load says so (checked again on a reload).
+        assert!((varied.total_mass() - 1.1 * nominal.total_mass()).abs() < 1e-9);
+        assert_eq!(v.full_load_mass_kg, varied.total_mass());
+        // Only the frames carry the difference, each by one factor; the legs are the same.
+        let k = v.rear_frame.inertial.mass_kg / n.rear_frame.inertial.mass_kg;
+        assert!(
+            (v.front_frame.inertial.mass_kg / n.front_frame.inertial.mass_kg - k).abs() < 1e-12
+        );
+        assert!(
+            (v.rear_frame.inertial.inertia_kg_m2[1] / n.rear_frame.inertial.inertia_kg_m2[1] - k)
+                .abs()
+                < 1e-12
+        );
+        assert_eq!(v.front_leg, n.front_leg);
+        // The front frame's centre of mass is raised, the rear one's is where it was.
+        assert!(
+            (v.front_frame.inertial.cm_m[2] - n.front_frame.inertial.cm_m[2] - 0.05).abs() < 1e-12
+        );
+        assert_eq!(v.rear_frame.inertial.cm_m, n.rear_frame.inertial.cm_m);
+        // Applied once: the description held has no variation left to apply again.
+        assert!(v.variation.is_nominal());
+        let again = Chassis::from_description(v.clone(), "again").expect("reloads");
+        assert_eq!(again.description(), v);
     }
 
     #[test]

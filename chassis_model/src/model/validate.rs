@@ -31,6 +31,7 @@ pub fn problems(d: &ChassisDescription) -> Vec<Problem> {
     mountings(&mut c, d);
     c.positive("full_load_mass_kg", d.full_load_mass_kg);
     tyres(&mut c, d);
+    variation(&mut c, &d.variation);
     // The mechanisms and the masses' sum only make sense once their inputs are sane.
     if c.is_empty() {
         mechanisms(&mut c, d);
@@ -399,6 +400,23 @@ fn mechanisms(c: &mut Checks, d: &ChassisDescription) {
     }
 }
 
+/// The departure from the description: a machine of this family, not another one.
+fn variation(c: &mut Checks, v: &crate::description::Variation) {
+    let key = "variation.total_mass_scale";
+    let s = v.total_mass_scale;
+    if c.finite(key, s) && !(0.5..=1.5).contains(&s) {
+        c.fail(
+            key,
+            format!("{s} is outside 0.5..=1.5 of the described mass"),
+        );
+    }
+    let key = "variation.front_cm_height_offset_m";
+    let dz = v.front_cm_height_offset_m;
+    if c.finite(key, dz) && dz.abs() > 0.3 {
+        c.fail(key, format!("{dz} m is outside ±0.3 m"));
+    }
+}
+
 /// The bodies' masses add up to the full load.
 fn mass_balance(c: &mut Checks, d: &ChassisDescription) {
     let total = total_mass(d);
@@ -516,6 +534,15 @@ mod tests {
         rejects("tyres.tilt_axis_left", |d| d.tyres.tilt_axis_left = [1, 3]);
         rejects("tyres.tilt_axis_left", |d| d.tyres.tilt_axis_left = [0, 9]);
         rejects("full_load_mass_kg", |d| d.full_load_mass_kg = 1200.0);
+        rejects("variation.total_mass_scale", |d| {
+            d.variation.total_mass_scale = 2.0
+        });
+        rejects("variation.total_mass_scale", |d| {
+            d.variation.total_mass_scale = f64::NAN
+        });
+        rejects("variation.front_cm_height_offset_m", |d| {
+            d.variation.front_cm_height_offset_m = -0.5
+        });
         // A triangle that folds flat inside the swing range: base on the leg's line of swing.
         rejects("rear_leg.cylinder", |d| {
             d.rear_leg.cylinder.base_m = [-0.85, -0.3624]
