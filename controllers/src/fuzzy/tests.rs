@@ -702,7 +702,11 @@ fn asset(name: &str) -> std::path::PathBuf {
 /// `UPDATE_FUZZY_ASSETS=1` to regenerate them after editing a TOML file on purpose.
 #[test]
 fn shipped_fis_files_match_their_toml_sources() {
-    for stem in ["table2_stability_level", "anti_rollover_e_ec"] {
+    for stem in [
+        "table2_stability_level",
+        "anti_rollover_e_ec",
+        "anti_rollover_edge",
+    ] {
         let toml = Fis::load(asset(&format!("{stem}.toml"))).unwrap();
         let fis_path = asset(&format!("{stem}.fis"));
         let expected = toml.to_fis_string();
@@ -717,4 +721,31 @@ fn shipped_fis_files_match_their_toml_sources() {
         let fis = Fis::load(&fis_path).unwrap();
         assert_bitwise_equal(&toml, &fis, 41);
     }
+}
+
+/// The weakest-edge rule base: the error decides the direction, its rate only how hard. The
+/// downhill side is never lowered while the downhill edge is the weak one (e >= 0), whatever
+/// the rate, and the table is antisymmetric.
+#[test]
+fn the_edge_rule_base_never_acts_against_its_error() {
+    let fis = Fis::load(asset("anti_rollover_edge.toml")).unwrap();
+    let u = |e: f64, ec: f64| fis.eval(&[e, ec]).unwrap()[0];
+    for i in 0..=30 {
+        let e = f64::from(i) * 0.1;
+        for j in -30..=30 {
+            let ec = f64::from(j) * 0.1;
+            // Zero to the centroid's rounding where only ZO fires.
+            assert!(u(e, ec) >= -1e-12, "u({e}, {ec}) = {}", u(e, ec));
+            assert!(
+                (u(-e, -ec) + u(e, ec)).abs() < 1e-9,
+                "antisymmetric at ({e}, {ec})"
+            );
+        }
+    }
+    // At no error, nothing, however fast it moves; a growing error pushes harder than a
+    // shrinking one.
+    for ec in [-3.0, -1.0, 1.0, 3.0] {
+        assert!(u(0.0, ec).abs() < 1e-12, "u(0, {ec}) = {}", u(0.0, ec));
+    }
+    assert!(u(1.0, 2.0) > u(1.0, 0.0) && u(1.0, 0.0) > u(1.0, -2.0));
 }
