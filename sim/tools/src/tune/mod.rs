@@ -16,7 +16,9 @@
 //!    to the next criterion (a group starts at the best index not yet in one, so near ties never
 //!    chain down a long way); a candidate with no index at all comes after those with one.
 //! 3. The least speed given up: the mean `speed_given_up_m_s` over the candidate's cases
-//!    (smaller is better; a candidate without one comes after those with one). Where
+//!    (smaller is better; a candidate without one comes after those with one). With
+//!    Monte-Carlo draws, each training case counts with its worst draw (its largest speed
+//!    given up), as the first two criteria count the worst draw by their nature. Where
 //!    `results.csv` has no such column the criterion is absent and its ties stay ties.
 //!
 //! Candidates still tied keep their order in `results.csv`.
@@ -177,7 +179,8 @@ pub struct Candidate {
     pub rollovers: usize,
     /// The least `min_index_polygon` over the cases that ran to the end.
     pub least_index: Option<f64>,
-    /// The mean `speed_given_up_m_s` over the cases that ran to the end and have one, m/s.
+    /// The mean `speed_given_up_m_s` over the cases that ran to the end and have one (with
+    /// Monte-Carlo draws, over each case's worst draw), m/s.
     pub mean_speed_given_up_m_s: Option<f64>,
     /// What ranks it below the candidate above it.
     pub decided_by: Decided,

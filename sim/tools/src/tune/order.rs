@@ -77,18 +77,18 @@ pub(super) fn candidates(
                 case: label(&case_names, case),
             });
         }
-        out.push(summarise(values, order, group));
+        out.push(summarise(values, order, group, sampled));
     }
     Ok(out)
 }
 
-fn summarise(values: &[String], order: usize, rows: &[&Row]) -> Candidate {
+fn summarise(values: &[String], order: usize, rows: &[&Row], sampled: bool) -> Candidate {
     let ran: Vec<&&Row> = rows.iter().filter(|r| r.ok).collect();
     let least_index = ran
         .iter()
         .filter_map(|r| r.index)
         .min_by(|a, b| a.total_cmp(b));
-    let speeds: Vec<f64> = ran.iter().filter_map(|r| r.speed).collect();
+    let speeds = worst_draw_speeds(&ran, sampled);
     Candidate {
         values: values.to_vec(),
         order,
@@ -99,6 +99,26 @@ fn summarise(values: &[String], order: usize, rows: &[&Row]) -> Candidate {
         mean_speed_given_up_m_s: mean(&speeds),
         decided_by: Decided::Top,
     }
+}
+
+/// The speed given up per training case: with Monte-Carlo draws, each case's largest over its
+/// draws (the worst draw, the sample being the last of a case's values), in the cases' first
+/// order.
+fn worst_draw_speeds(ran: &[&&Row], sampled: bool) -> Vec<f64> {
+    if !sampled {
+        return ran.iter().filter_map(|r| r.speed).collect();
+    }
+    let mut worst: Vec<(&[String], f64)> = Vec::new();
+    for r in ran {
+        let (Some(speed), Some((_, case))) = (r.speed, r.case.split_last()) else {
+            continue;
+        };
+        match worst.iter_mut().find(|(c, _)| *c == case) {
+            Some((_, w)) => *w = w.max(speed),
+            None => worst.push((case, speed)),
+        }
+    }
+    worst.into_iter().map(|(_, w)| w).collect()
 }
 
 /// Sort best first by the objective and say what decided each place. The tolerance is applied

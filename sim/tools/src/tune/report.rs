@@ -17,7 +17,10 @@ pub fn objective(speed_column: bool) -> [String; 3] {
              (larger is better; within {INDEX_TOLERANCE} of the best of their group a tie)"
         ),
         if speed_column {
-            format!("least speed given up: the mean `{SPEED_FIGURE}` over the cases (m/s)")
+            format!(
+                "least speed given up: the mean `{SPEED_FIGURE}` over the cases, each case's \
+                 worst Monte-Carlo draw where there are draws (m/s)"
+            )
         } else {
             format!(
                 "least speed given up: absent, results.csv has no `{SPEED_FIGURE}` column \

@@ -325,3 +325,34 @@ fn the_folder_is_read_and_the_files_are_written() {
     assert_eq!(json["candidates"][0]["best"], true);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// With Monte-Carlo draws, the speed given up counts each training case by its worst draw: a
+/// candidate that gives up little on most draws and much on one ranks after one that gives up
+/// a middling amount on every draw, though its mean over the draws is the smaller.
+#[test]
+fn the_speed_given_up_ranks_each_case_by_its_worst_draw() {
+    let mut text = "case,sample,sample_seed,controller.kp,manoeuvre.speed_m_s,status,rollover,\
+                    min_index_polygon,speed_given_up_m_s\n"
+        .to_owned();
+    // Two cases (speeds 4 and 6) × three draws per candidate, every index alike.
+    let given_up = [("1", [0.0, 0.0, 0.9]), ("2", [0.5, 0.5, 0.5])];
+    let mut case = 0;
+    for (kp, draws) in given_up {
+        for speed in ["4", "6"] {
+            for (sample, g) in draws.iter().enumerate() {
+                let _ = writeln!(
+                    text,
+                    "{case},{sample},{},{kp},{speed},ok,false,0.2,{g}",
+                    10 + sample
+                );
+                case += 1;
+            }
+        }
+    }
+    let axes = vec!["controller.kp".to_owned(), "manoeuvre.speed_m_s".to_owned()];
+    let r = rank(Path::new("results.csv"), &text, Some(&axes), &by_kp()).expect("ranks");
+    assert_eq!(r.cases_per_candidate, 6);
+    assert_eq!(order_of(&r), ["2", "1"]);
+    assert_eq!(r.candidates[0].mean_speed_given_up_m_s, Some(0.5));
+    assert_eq!(r.candidates[1].mean_speed_given_up_m_s, Some(0.9));
+}
