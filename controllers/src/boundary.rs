@@ -88,7 +88,11 @@ pub struct Observation {
     pub cylinder_max_length_m: [f64; NUM_CYLINDERS],
     /// Slope angle of the ground.
     pub slope_rad: f64,
-    /// The side of the machine facing up the slope.
+    /// How far the rear frame's heading is off the slope's contour, 0..π/2 rad: the slope
+    /// across the machine is `asin(sin(slope) cos(this))`.
+    pub heading_off_contour_rad: f64,
+    /// The side of the rear frame facing up the slope now: the scenario's uphill side until a
+    /// turn carries the heading across the fall line, the other side after it.
     pub uphill_side: Side,
     /// Normal load per wheel in [`WHEEL_NAMES`] order, if the machine has load sensors.
     pub wheel_load_n: Option<[f64; 6]>,

@@ -253,6 +253,7 @@ pub fn observation<'py>(py: Python<'py>, o: &Observation) -> PyResult<Bound<'py,
     d.set_item("cylinder_min_length_m", o.cylinder_min_length_m.to_vec())?;
     d.set_item("cylinder_max_length_m", o.cylinder_max_length_m.to_vec())?;
     d.set_item("slope_rad", o.slope_rad)?;
+    d.set_item("heading_off_contour_rad", o.heading_off_contour_rad)?;
     d.set_item("uphill_side", o.uphill_side.name())?;
     d.set_item("wheel_load_n", o.wheel_load_n.map(|w| w.to_vec()))?;
     Ok(d)

@@ -11,7 +11,8 @@
 //!
 //! Measures, all with `chassis_model::stability`:
 //! - the paper's index about the downhill tilt axis (`Chassis::tilt_axis`, tyres 2–6 when the
-//!   right side is downhill) for the whole machine and for each frame's group, each with its own
+//!   right side is downhill; the side facing down the slope at each instant,
+//!   [`Sample::downhill`]) for the whole machine and for each frame's group, each with its own
 //!   effective force f = m·(g − a);
 //! - the least stable edge of the support polygon of the loaded contacts (load at or above the
 //!   lift-off threshold), whole machine. With only two loaded contacts, or all loaded contacts
@@ -139,6 +140,8 @@ pub struct Sample {
     /// Unit ground normal, world.
     pub ground_normal: Vector3<f64>,
     pub gravity_m_s2: Vector3<f64>,
+    /// The side of the rear frame facing down the slope now ([`downhill_side_now`]): the
+    /// scenario's downhill side until a turn carries the heading across the fall line.
     pub downhill: Side,
     pub tyres: [TyreSample; 6],
     pub whole: GroupSample,
@@ -199,8 +202,55 @@ pub struct Metrics {
     pub cm_accel_m_s2: Vector3<f64>,
     pub speed_m_s: f64,
     pub articulation_rad: f64,
+    /// How far the rear frame's heading is off the slope's contour, 0..π/2 rad (0 on flat
+    /// ground): past [`OFF_CONTOUR_RAD`] the sides of the machine are no longer its uphill and
+    /// downhill sides in the sense the paper's index assumes.
+    pub heading_off_contour_rad: f64,
     pub cylinders: [CylinderSample; 6],
     pub body_ground_contact: bool,
+}
+
+/// A heading more than this off the contour has left it (the summary's `off_contour_time_s`,
+/// marked in the figures), rad: 45°.
+pub const OFF_CONTOUR_RAD: f64 = std::f64::consts::FRAC_PI_4;
+
+/// The slope's fall line in the ground plane of normal `n`, unit; `None` on level ground.
+fn fall_line(gravity: &Vector3<f64>, n: &Vector3<f64>) -> Option<Vector3<f64>> {
+    (gravity - n * n.dot(gravity)).try_normalize(1e-9)
+}
+
+/// How far the frame `world_from_frame`'s heading (its x in the ground plane) is off the
+/// contour of the slope, 0..π/2 rad; 0 on level ground.
+pub fn heading_off_contour_rad(
+    world_from_frame: &UnitQuaternion<f64>,
+    gravity: &Vector3<f64>,
+    n: &Vector3<f64>,
+) -> f64 {
+    let x = world_from_frame * Vector3::x();
+    match (
+        fall_line(gravity, n),
+        (x - n * n.dot(&x)).try_normalize(1e-9),
+    ) {
+        (Some(fall), Some(heading)) => heading.dot(&fall).abs().min(1.0).asin(),
+        _ => 0.0,
+    }
+}
+
+/// The side of the frame `world_from_frame` that faces down the slope now: the one its
+/// lateral axis points to along the fall line. `fallback` on level ground or while the
+/// frame faces straight up or down the fall line.
+pub fn downhill_side_now(
+    world_from_frame: &UnitQuaternion<f64>,
+    gravity: &Vector3<f64>,
+    n: &Vector3<f64>,
+    fallback: Side,
+) -> Side {
+    let left = world_from_frame * Vector3::y();
+    match fall_line(gravity, n).map(|fall| left.dot(&fall)) {
+        Some(d) if d > 1e-9 => Side::Left,
+        Some(d) if d < -1e-9 => Side::Right,
+        _ => fallback,
+    }
 }
 
 /// The measures of one step. Pure.
@@ -240,6 +290,11 @@ pub fn evaluate(config: &MetricsConfig, s: &Sample) -> Metrics {
         cm_accel_m_s2: s.whole.cm_accel_m_s2,
         speed_m_s: s.speed_m_s,
         articulation_rad: s.articulation_rad,
+        heading_off_contour_rad: heading_off_contour_rad(
+            &s.rear_frame.world_from_frame,
+            &s.gravity_m_s2,
+            n,
+        ),
         cylinders: s.cylinders,
         body_ground_contact: s.body_ground_contact.is_some(),
     }

@@ -62,8 +62,10 @@ pub enum Status {
 /// The `summary.json` of a run.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
-    /// The least index about the downhill 2-6 axis (whole machine, front and rear group, and the
-    /// least stable edge of the loaded polygon) before any rollover, over the logged steps at
+    /// The least index about the paper's downhill tilt axis (2-6 when the right side is
+    /// downhill; whole machine, front and rear group) while the heading is within 45° of the
+    /// contour (until `off_contour_time_s`), and of the least stable edge of the loaded polygon
+    /// over the whole run, before any rollover, over the logged steps at
     /// which the CM stood above that axis (see [`chassis_model::stability::EdgeStability::measures_tipping`]).
     pub min_index: Option<f64>,
     pub min_index_time_s: Option<f64>,
@@ -138,6 +140,12 @@ pub struct Summary {
     pub max_sideslip_m_s: Option<f64>,
     #[serde(default)]
     pub spin_out_time_s: Option<f64>,
+    /// The first logged time the rear frame's heading was more than 45° off the slope's
+    /// contour ([`super::OFF_CONTOUR_RAD`]), before any rollover: from about then the sides of
+    /// the machine are no longer the slope's sides, and the paper's index follows the side
+    /// that faces down the slope at each instant.
+    #[serde(default)]
+    pub off_contour_time_s: Option<f64>,
     /// A drive_turn's largest |speed − target| from 1 s after it first reaches its speed
     /// until any rollover, m/s.
     #[serde(default)]
@@ -211,6 +219,7 @@ macro_rules! with_numeric_figures {
             wheel_slide_s,
             max_sideslip_m_s,
             spin_out_time_s,
+            off_contour_time_s,
             max_speed_error_m_s,
             creep_m_s,
             final_wheel_torque_n_m,
@@ -366,6 +375,7 @@ impl Summary {
             wheel_slide_s: None,
             max_sideslip_m_s: None,
             spin_out_time_s: None,
+            off_contour_time_s: None,
             max_speed_error_m_s: None,
             creep_m_s: None,
             final_wheel_torque_n_m: None,
@@ -419,8 +429,17 @@ impl Summary {
                     &mut self.min_index_rear_time_s,
                 ),
             ];
+            if m.heading_off_contour_rad > super::OFF_CONTOUR_RAD
+                && self.off_contour_time_s.is_none()
+            {
+                self.off_contour_time_s = Some(t);
+            }
+            // The paper's index names the downhill tyres of a machine along the contour; once
+            // the heading has left it the machine tips about whichever edge the turn loads, and
+            // the polygon's least edge (below) is the measure.
+            let on_contour = self.off_contour_time_s.is_none();
             for (edge, min, at) in minima {
-                if edge.measures_tipping() {
+                if on_contour && edge.measures_tipping() {
                     track_min(edge.index, t, min, at);
                 }
             }

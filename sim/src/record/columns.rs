@@ -49,6 +49,7 @@ pub fn metric_columns() -> Vec<String> {
             "cm_az_m_s2",
             "speed_m_s",
             "articulation_deg",
+            "heading_off_contour_deg",
             "body_ground_contact",
         ]
         .map(String::from),
@@ -111,6 +112,7 @@ pub fn metric_values(m: &Metrics, out: &mut Vec<f64>) {
     out.extend([
         m.speed_m_s,
         m.articulation_rad.to_degrees(),
+        m.heading_off_contour_rad.to_degrees(),
         f64::from(u8::from(m.body_ground_contact)),
     ]);
     for c in &m.cylinders {

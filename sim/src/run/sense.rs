@@ -55,17 +55,25 @@ pub fn take(world: &World<'_>, time_s: f64) -> Sample {
         .into_iter()
         .find(|(_, i)| readout::frame_touches(&world.physics, world.vehicle.frame_colliders[*i]))
         .map(|(id, _)| id.name());
+    let rear_frame = frame(BodyId::RearFrame);
+    let gravity_m_s2 = world.gravity();
+    let downhill = crate::metrics::downhill_side_now(
+        &rear_frame.world_from_frame,
+        &gravity_m_s2,
+        &n,
+        world.terrain.uphill_side().opposite(),
+    );
     Sample {
         time_s,
         ground_normal: n,
-        gravity_m_s2: world.gravity(),
-        downhill: world.terrain.uphill_side().opposite(),
+        gravity_m_s2,
+        downhill,
         tyres,
         whole: group(0),
         front: group(1),
         rear: group(2),
         front_frame: frame(BodyId::FrontFrame),
-        rear_frame: frame(BodyId::RearFrame),
+        rear_frame,
         speed_m_s: world.speed_m_s(),
         sideslip_m_s: sideslip_m_s(world, &n),
         articulation_rad: world.joints.articulation_rad,
@@ -131,7 +139,8 @@ pub fn observation(
         cylinder_min_length_m: strokes.map(|l| l.0),
         cylinder_max_length_m: strokes.map(|l| l.1),
         slope_rad: world.terrain.slope_rad(),
-        uphill_side: world.terrain.uphill_side(),
+        heading_off_contour_rad: metrics.heading_off_contour_rad,
+        uphill_side: sample.downhill.opposite(),
         wheel_load_n: Some(metrics.load_n),
     }
 }

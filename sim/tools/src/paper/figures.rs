@@ -57,6 +57,24 @@ fn turn_events(runs: &[&CaseRun]) -> Vec<Event> {
         .collect()
 }
 
+/// The turn starts and where each run's heading leaves the contour by 45° (one line per
+/// tenth of a second), in that order.
+fn turn_and_contour_events(runs: &[&CaseRun]) -> Vec<Event> {
+    let mut events = turn_events(runs);
+    let mut off: Vec<f64> = runs
+        .iter()
+        .filter_map(|r| r.summary.off_contour_time_s)
+        .collect();
+    off.sort_by(f64::total_cmp);
+    off.dedup_by(|a, b| (*a - *b).abs() < 0.1);
+    events.extend(off.into_iter().map(|t| Event {
+        t_s: t,
+        kind: EventKind::OffContour,
+        label: format!("off the contour {t:.1} s"),
+    }));
+    events
+}
+
 fn time_range(runs: &[&CaseRun]) -> (f64, f64) {
     let end = runs.iter().map(|r| r.duration_s).fold(0.0, f64::max);
     (0.0, if end > 0.0 { end } else { 1.0 })
@@ -104,7 +122,7 @@ fn index_panel(title: String, lines: Vec<Line>, bands: Vec<Band>, runs: &[&CaseR
         y_range: AxisRange::of_data([], MARGIN, INDEX_LIMITS),
         lines,
         bands,
-        events: turn_events(runs),
+        events: turn_and_contour_events(runs),
         zero_line: true,
     }
 }
@@ -328,7 +346,7 @@ fn cylinders_figure(
         let bands = reference::cylinder_ranges_cm(art)
             .map(|rs| rs.iter().map(|r| band(r, "controlled")).collect())
             .unwrap_or_default();
-        let mut events = turn_events(&[r]);
+        let mut events = turn_and_contour_events(&[r]);
         events.extend(r.summary.rollover_time_s.map(|t| Event {
             t_s: t,
             kind: EventKind::Rollover,

@@ -1,5 +1,5 @@
-//! The plots' colours: the lines' palette, the paper's bands, the marks of the turn and of a
-//! rollover.
+//! The plots' colours: the lines' palette, the paper's bands, the marks of the turn, of the heading
+//! leaving the contour and of a rollover.
 
 use plotters::style::RGBColor;
 
@@ -18,5 +18,7 @@ pub const PALETTE: [RGBColor; 7] = [
 pub const PAPER_SHADE: RGBColor = RGBColor(240, 200, 60);
 
 pub(super) const TURN_COLOUR: RGBColor = RGBColor(90, 90, 90);
+
+pub(super) const OFF_CONTOUR_COLOUR: RGBColor = RGBColor(120, 60, 160);
 
 pub(super) const ROLLOVER_COLOUR: RGBColor = RGBColor(200, 0, 0);

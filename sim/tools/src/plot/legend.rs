@@ -63,6 +63,7 @@ pub(super) fn draw_legend<DB: DrawingBackend>(
         let (colour, dash) = event_style(kind);
         let text = match kind {
             EventKind::TurnStart => "the waist starts to turn",
+            EventKind::OffContour => "the heading leaves the contour by 45°",
             EventKind::Rollover => "the run rolls over",
         };
         let (on, off) = if dash == Dash::Dashed { (6, 3) } else { (2, 3) };

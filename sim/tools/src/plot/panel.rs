@@ -1,7 +1,7 @@
 //! What a time plot's panel shows, as plain data: its lines, reference bands and events, and
 //! the style and place of the marks derived from them.
 
-use super::colours::{ROLLOVER_COLOUR, TURN_COLOUR};
+use super::colours::{OFF_CONTOUR_COLOUR, ROLLOVER_COLOUR, TURN_COLOUR};
 use super::range::AxisRange;
 use plotters::style::RGBColor;
 
@@ -39,6 +39,9 @@ pub struct Band {
 pub enum EventKind {
     /// The waist starts to turn.
     TurnStart,
+    /// A run's heading leaves the slope's contour by more than 45°: from there the paper's
+    /// index no longer names the tyres the machine tips about.
+    OffContour,
     /// The panel's run rolls over (when every line is that one run's).
     Rollover,
 }
@@ -69,6 +72,7 @@ pub struct Panel {
 pub(super) fn event_style(kind: EventKind) -> (RGBColor, Dash) {
     match kind {
         EventKind::TurnStart => (TURN_COLOUR, Dash::Dashed),
+        EventKind::OffContour => (OFF_CONTOUR_COLOUR, Dash::Dashed),
         EventKind::Rollover => (ROLLOVER_COLOUR, Dash::Dotted),
     }
 }

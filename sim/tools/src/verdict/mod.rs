@@ -59,15 +59,16 @@ impl Rows {
 fn stability(rows: &mut Rows, summary: &Summary, cx: &Context<'_>) {
     let downhill = cx.scenario.terrain.uphill_side().opposite();
     if let Some(i) = summary.min_index {
-        let axis = cx.chassis.tilt_axis(downhill).map(|t| t.number);
+        let [a, b] = cx.chassis.tilt_axis(downhill).map(|t| t.number);
+        let until = summary.off_contour_time_s.map_or(String::new(), |t| {
+            format!(", on the contour (until {t:.2} s)")
+        });
         rows.row(
             "least stable index",
             format!(
-                "{i:.3} (γ = {:.1}°) at {}, whole machine about the {}-{} axis",
+                "{i:.3} (γ = {:.1}°) at {}, whole machine about the {a}-{b} axis{until}",
                 i.atan().to_degrees(),
                 time(summary.min_index_time_s),
-                axis[0],
-                axis[1]
             ),
         );
     }
@@ -179,6 +180,15 @@ fn drive(rows: &mut Rows, summary: &Summary) {
             text.push_str(" (below zero: it ran backwards)");
         }
         rows.row("forward speed", text);
+    }
+    if let Some(t) = summary.off_contour_time_s {
+        rows.row(
+            "off the contour",
+            format!(
+                "at {t:.2} s the heading was 45° off the contour: from then the polygon index \
+                 is the measure, the machine tipping about whichever edge the turn loads"
+            ),
+        );
     }
     if let (Some(t), Some(v)) = (summary.spin_out_time_s, summary.max_sideslip_m_s) {
         rows.row(
