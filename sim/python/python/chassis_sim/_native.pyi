@@ -10,7 +10,9 @@ A controller passed to :func:`run` is any object with ``update(obs) -> dict``:
 ``edge_gamma_downhill_rad``, ``edge_gamma_uphill_rad`` (each side's weakest polygon edge as
 γ), ``turn_curvature_1_m``, and lists of six in ``CYLINDERS`` order: ``cylinder_length_m``,
 ``cylinder_rate_m_s``, ``leg_swing_rad``, ``cylinder_min_length_m``,
-``cylinder_max_length_m``; ``slope_rad``, ``uphill_side`` (``"left"``/``"right"``),
+``cylinder_max_length_m``; ``slope_rad``, ``heading_off_contour_rad`` (the rear frame's
+heading off the slope's contour, 0..π/2), ``uphill_side`` (``"left"``/``"right"``, the side
+facing up the slope now),
 ``wheel_load_n`` (six in ``WHEELS`` order, or None).
 
 The command (a dict, or a dataclass of these fields): ``cylinders`` (a dict by cylinder name,
