@@ -127,6 +127,18 @@ pub struct SpeedLimitConfig {
     pub min_speed_m_s: f64,
     /// The fastest the limit may rise again, m/s².
     pub rise_m_s2: f64,
+    /// How far ahead the outer edge's angle is extrapolated from its rate, s, before the time
+    /// the drive needs to shed the speed is added.
+    pub horizon_s: f64,
+    /// The deceleration the drive and the brakes give the machine on the slope, m/s²: the
+    /// time to shed a speed is the speed over it.
+    pub decel_m_s2: f64,
+    /// Time constant of the filter on the edges' rates, s. Short, so a fast turn is braked for
+    /// in time; the price is a brake at the jolt of a slow turn's start (the edge's angle
+    /// steps by a degree or two within 0.2 s as the waist starts to turn). 0.2 s was chosen on
+    /// the tuning's training set against 0.5 and 1 s, which react too late at speed
+    /// (docs/control/README.md).
+    pub rate_filter_s: f64,
 }
 
 impl Default for SpeedLimitConfig {
@@ -136,6 +148,9 @@ impl Default for SpeedLimitConfig {
             gamma_min_deg: 5.0,
             min_speed_m_s: 1.0,
             rise_m_s2: 0.5,
+            horizon_s: 0.5,
+            decel_m_s2: 1.5,
+            rate_filter_s: 0.2,
         }
     }
 }
@@ -209,11 +224,20 @@ impl AntiRolloverConfig {
             ),
             ("speed_limit.min_speed_m_s", self.speed_limit.min_speed_m_s),
             ("speed_limit.rise_m_s2", self.speed_limit.rise_m_s2),
+            ("speed_limit.horizon_s", self.speed_limit.horizon_s),
+            ("speed_limit.rate_filter_s", self.speed_limit.rate_filter_s),
         ];
         for (key, v) in non_negative {
             if !(v.is_finite() && v >= 0.0) {
                 c.fail(key, format!("must be finite and >= 0, got {v}"));
             }
+        }
+        let decel = self.speed_limit.decel_m_s2;
+        if !(decel.is_finite() && decel > 0.0) {
+            c.fail(
+                "speed_limit.decel_m_s2",
+                format!("must be finite and > 0, got {decel}"),
+            );
         }
         if !(self.pid.max_rate_m_s.is_finite() && self.pid.max_rate_m_s > 0.0) {
             c.fail(

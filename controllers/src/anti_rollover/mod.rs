@@ -23,8 +23,11 @@
 //!   radian. Its offset is bounded so every cylinder keeps `levelling.reserve_m` of stroke at
 //!   both ends: on a slope steeper than the legs can level, it stops at the lean the legs reach
 //!   with that reserve instead of at the stroke end, and the reserve is left for the turn.
-//!   The lean against gravity is taken as the lean against the ground plus the slope, which
-//!   holds while the machine runs along the contour (its heading across the fall line).
+//!   The lean against gravity is taken as the lean against the ground plus the slope across
+//!   the machine, `asin(sin θ cos ψ)` with ψ the heading's angle off the contour.
+//! - **The sides** are the slope's at each instant ([`Observation::uphill_side`]). When a turn
+//!   carries the heading across the fall line they change places, and every offset changes
+//!   sign with them, so each cylinder's target stays where it was.
 //! - **Stability** acts on the support polygon's weakest edge on each side as the bounded angle
 //!   γ = atan2(d, h) (never d/h's singularity): the error is `max(0, γ* − γ_downhill) −
 //!   max(0, γ* − γ_uphill)` with γ* = `gamma_target_deg`, positive when the downhill edge is
@@ -36,11 +39,18 @@
 //!   turn will bring, `a = v² (κ + horizon_s · dκ/dt)` with κ the measured path curvature
 //!   (positive toward the uphill side: its inertial force then points downhill), at
 //!   `gain_m_per_g` metres of offset per g.
-//! - **Speed limiting** (`speed_limit.enabled`): the lateral acceleration the weakest edge on
-//!   the outer side can still take before its angle falls to `speed_limit.gamma_min_deg`,
-//!   `a_cap = g cos θ (tan γ − tan γ_min) + a_now` (quasi-static, θ the slope), and the speed at
-//!   which the anticipated curvature brings it, `v = sqrt(a_cap / |κ_pred|)`, never below
-//!   `speed_limit.min_speed_m_s`. The drive slows the machine within its traction limits.
+//! - **Speed limiting** (`speed_limit.enabled`): brakes only where the measured dynamics need
+//!   it. The weakest edge on the outer side of the turn is extrapolated from its angle γ and
+//!   its filtered rate γ̇ over `speed_limit.horizon_s` plus the time the drive needs to shed
+//!   the speed at `speed_limit.decel_m_s2`: `γ_pred = γ + T min(γ̇, 0)`. While `γ_pred` stays
+//!   above `speed_limit.gamma_min_deg` there is no limit, however sharp the turn: the edge's
+//!   angle already carries the turn's lateral acceleration, the slope across the machine as the
+//!   heading turns and the levelling. Below it, the lateral acceleration that would take the
+//!   edge back, `Δa = g cos θ (tan γ_min − tan γ_pred)`, is shed by slowing on the present
+//!   curvature κ: `v = sqrt(v_now² − Δa / |κ|)`, never below `speed_limit.min_speed_m_s`.
+//!   (The quasi-static capacity, `g cos θ (tan γ − tan γ_min)` against `v² κ`, asked for
+//!   brakes the dynamics did not need: a turn toward the uphill side turns the machine off
+//!   the contour and takes slope away as it loads the edge.)
 
 mod config;
 #[cfg(test)]
@@ -52,7 +62,9 @@ pub use config::{
 };
 
 use crate::Controller;
-use crate::boundary::{Command, CylinderCommand, CylinderId, LegKind, NUM_CYLINDERS, Observation};
+use crate::boundary::{
+    Command, CylinderCommand, CylinderId, LegKind, NUM_CYLINDERS, Observation, Side,
+};
 use crate::error::ControllerError;
 use crate::fuzzy::Fis;
 use crate::pid::{Pid, PidGains};
@@ -60,6 +72,11 @@ use chassis_model::GRAVITY_M_S2;
 
 /// The cylinder pairs the structure drives; the bogies follow the front legs.
 const GROUPS: [LegKind; 2] = [LegKind::Rear, LegKind::Front];
+
+/// A path straighter than this is no turn the speed limit could ease, 1/m (a 100 m radius):
+/// the articulation's hundredths of a degree while driving straight give curvatures of 1e-4,
+/// and on them the lateral acceleration braking removes is nothing against an edge's deficit.
+const TURNING_1_M: f64 = 0.01;
 
 /// How near its stroke end a cylinder may be driven, m.
 const STROKE_END_M: f64 = 0.002;
@@ -94,6 +111,12 @@ struct State {
     /// The speed limit of the last tick, m/s.
     speed_limit_m_s: Option<f64>,
     curvature_rate: f64,
+    /// The edges' angles at the last tick and their filtered rates, `[downhill, uphill]`.
+    previous_gamma: [Option<f64>; 2],
+    gamma_rate: [f64; 2],
+    /// The uphill side of the last tick: every offset is kept in the sense of the sides, so
+    /// when a turn carries the heading across the fall line they change sign with them.
+    uphill_side: Option<Side>,
 }
 
 /// What the last tick computed, for the time series.
@@ -265,19 +288,45 @@ impl AntiRolloverController {
 
     /// The limit falls at once but rises no faster than `speed_limit.rise_m_s2`, so a machine
     /// slowed for a turn is not sent off again the moment its edge recovers; once no limit is
-    /// wanted and the slewed one is 1 m/s above the speed, there is none.
-    fn slewed_limit(&self, wanted: Option<f64>, speed_m_s: f64, dt: f64) -> Option<f64> {
+    /// wanted and the slewed one is 1 m/s above the speed, or the path is straight again
+    /// (`straight`: there is no turn left to be slowed for), there is none. (Without the
+    /// second, a limit set by the rocking of a start from rest was never let go: the machine
+    /// followed it up at its rate, never 1 m/s below it.)
+    fn slewed_limit(
+        &self,
+        wanted: Option<f64>,
+        speed_m_s: f64,
+        straight: bool,
+        dt: f64,
+    ) -> Option<f64> {
         let Some(previous) = self.state.speed_limit_m_s else {
             return wanted;
         };
         let risen = previous + self.config.speed_limit.rise_m_s2 * dt;
         match wanted {
             Some(w) => Some(w.min(risen)),
-            None if risen > speed_m_s.max(0.0) + 1.0 => None,
+            None if straight || risen > speed_m_s.max(0.0) + 1.0 => None,
             None => Some(risen),
         }
     }
 
+    /// The edges' angles and their filtered rates, `[downhill, uphill]`, for the speed limit.
+    fn track_edges(&mut self, obs: &Observation, dt: f64) {
+        let gammas = [obs.edge_gamma_downhill_rad, obs.edge_gamma_uphill_rad];
+        let tf = self.config.speed_limit.rate_filter_s;
+        for (k, &gamma) in gammas.iter().enumerate() {
+            // A side no edge faces (π) has no rate.
+            let previous = self.state.previous_gamma[k].filter(|_| gamma < 3.0);
+            self.state.gamma_rate[k] =
+                filtered_rate(previous, gamma, self.state.gamma_rate[k], tf, dt);
+            self.state.previous_gamma[k] = Some(gamma).filter(|g| *g < 3.0);
+        }
+    }
+
+    /// The speed the turn allows, or `None` while it needs no braking: the outer edge's angle
+    /// extrapolated from its rate over the horizon and the time the drive takes to shed the
+    /// speed; below `gamma_min_deg`, the speed whose lateral acceleration on the present path
+    /// is smaller by what would take the edge back to it.
     fn speed_limit_m_s(
         &self,
         obs: &Observation,
@@ -285,25 +334,60 @@ impl AntiRolloverController {
         toward_uphill: f64,
     ) -> Option<f64> {
         let c = &self.config.speed_limit;
-        if !c.enabled || curvature_pred.abs() < 1e-4 {
+        let kappa = obs.turn_curvature_1_m.abs().max(curvature_pred.abs());
+        if !c.enabled || kappa < TURNING_1_M {
             return None;
         }
         // The edge on the outer side of the turn: its inertial force points away from the
         // turn's centre, down the slope for a turn toward the uphill side.
         let outward_down = curvature_pred * toward_uphill > 0.0;
-        let gamma = if outward_down {
-            obs.edge_gamma_downhill_rad
-        } else {
-            obs.edge_gamma_uphill_rad
-        };
+        let k = if outward_down { 0 } else { 1 };
+        let gamma = [obs.edge_gamma_downhill_rad, obs.edge_gamma_uphill_rad][k];
         let max = 80f64.to_radians();
         let tan = |a: f64| a.clamp(-max, max).tan();
         let v = obs.speed_m_s.max(0.0);
-        let a_now = v * v * obs.turn_curvature_1_m.abs();
         let g_n = GRAVITY_M_S2 * obs.slope_rad.cos();
-        let a_cap = g_n * (tan(gamma) - tan(c.gamma_min_deg.to_radians())) + a_now;
-        let limit = (a_cap.max(0.0) / curvature_pred.abs()).sqrt();
+        let falling = self.state.gamma_rate[k].min(0.0);
+        let gamma_min = c.gamma_min_deg.to_radians();
+        // The limit for an edge that falls over `ahead_s`: the lateral acceleration to take
+        // out, shed by slowing on this curvature.
+        let limit_over = |ahead_s: f64| {
+            let predicted = gamma + ahead_s * falling;
+            let excess = g_n * (tan(gamma_min) - tan(predicted));
+            (excess > 0.0).then(|| (v * v - excess / kappa).max(0.0).sqrt())
+        };
+        let first = limit_over(c.horizon_s)?;
+        // Braking takes time, over which the edge goes on falling.
+        let limit = limit_over(c.horizon_s + (v - first) / c.decel_m_s2).unwrap_or(first);
         Some(limit.max(c.min_speed_m_s))
+    }
+
+    /// The slope across the machine, rad: the whole slope along the contour, none facing up or
+    /// down the fall line.
+    fn cross_slope_rad(obs: &Observation) -> f64 {
+        let off = obs.heading_off_contour_rad;
+        let off = if off.is_finite() { off } else { 0.0 };
+        (obs.slope_rad.sin() * off.cos()).clamp(-1.0, 1.0).asin()
+    }
+
+    /// When the heading has crossed the fall line, the sides have changed places: every offset
+    /// changes sign so each cylinder's target stays where it was, and the law starts afresh.
+    fn follow_the_sides(&mut self, obs: &Observation) {
+        let before = self.state.uphill_side.replace(obs.uphill_side);
+        if before.is_none_or(|b| b == obs.uphill_side) {
+            return;
+        }
+        let s = &mut self.state;
+        s.levelling_m = s.levelling_m.map(|l| -l);
+        s.stability_m = -s.stability_m;
+        s.offsets_m = s.offsets_m.map(|o| -o);
+        s.previous_error = None;
+        s.error_rate = 0.0;
+        s.previous_gamma.swap(0, 1);
+        s.gamma_rate.swap(0, 1);
+        if let LawState::Pid(pid) = &mut self.law {
+            pid.reset();
+        }
     }
 
     /// Levelling, per frame: each frame's downhill lean against gravity integrated toward the
@@ -313,7 +397,7 @@ impl AntiRolloverController {
         let frames = [obs.rear, obs.front];
         for (k, &g) in GROUPS.iter().enumerate() {
             let (lo, hi) = Self::room_m(obs, neutral, g, lev.reserve_m);
-            let lean = frames[k].downhill_lean_rad(obs.uphill_side) + obs.slope_rad;
+            let lean = frames[k].downhill_lean_rad(obs.uphill_side) + Self::cross_slope_rad(obs);
             let rate = lev.gain_per_s * (lean - lev.target_lean_deg.to_radians());
             let now = self.state.levelling_m[k];
             let next = now + rate * dt;
@@ -414,8 +498,10 @@ impl AntiRolloverController {
     /// Speed limiting: the speed at which the anticipated turn leaves the outer edge its least
     /// angle, slewed as it rises again.
     fn limit_speed(&mut self, obs: &Observation, turn: &Turn, dt: f64) -> Option<f64> {
+        self.track_edges(obs, dt);
         let wanted = self.speed_limit_m_s(obs, turn.curvature_pred, turn.toward_uphill);
-        let limit = self.slewed_limit(wanted, obs.speed_m_s, dt);
+        let straight = obs.turn_curvature_1_m.abs().max(turn.curvature_pred.abs()) < TURNING_1_M;
+        let limit = self.slewed_limit(wanted, obs.speed_m_s, straight, dt);
         self.state.speed_limit_m_s = limit;
         limit
     }
@@ -440,6 +526,7 @@ impl Controller for AntiRolloverController {
             // Nothing sensible to act on: hold rather than poison the state.
             return cmd;
         }
+        self.follow_the_sides(obs);
         self.level_frames(obs, &neutral, dt);
         let turn = self.anticipate_turn(obs, dt);
         let others = self.state.levelling_m.map(|l| l + turn.offset_m);

@@ -152,33 +152,111 @@ fn anticipation_raises_the_downhill_side_for_a_turn_toward_uphill() {
     }
 }
 
-#[test]
-fn the_speed_limit_leaves_the_outer_edge_its_least_angle() {
-    let config = AntiRolloverConfig {
+fn limiting(gamma_min_deg: f64) -> AntiRolloverConfig {
+    AntiRolloverConfig {
         speed_limit: SpeedLimitConfig {
             enabled: true,
-            gamma_min_deg: 5.0,
+            gamma_min_deg,
             min_speed_m_s: 0.5,
-            rise_m_s2: 0.5,
+            horizon_s: 0.5,
+            decel_m_s2: 2.0,
+            ..SpeedLimitConfig::default()
         },
         ..AntiRolloverConfig::default()
-    };
-    let mut c = controller(config.clone());
-    // Straight: no limit.
-    assert_eq!(c.update(&on_slope()).speed_limit_m_s, None);
-    // Turning toward uphill on a 20 m radius at 2 m/s, the downhill edge at 15°:
-    // a_cap = g cos 30° (tan 15° - tan 5°) + 4/20; v = sqrt(a_cap * 20).
-    let mut c = controller(config);
-    let obs = Observation {
+    }
+}
+
+/// Turning toward uphill on a 20 m radius at 2 m/s, the downhill (outer) edge at `gamma_deg`.
+fn turning(gamma_deg: f64) -> Observation {
+    Observation {
         speed_m_s: 2.0,
         turn_curvature_1_m: 0.05,
-        edge_gamma_downhill_rad: 15f64.to_radians(),
+        edge_gamma_downhill_rad: gamma_deg.to_radians(),
+        ..on_slope()
+    }
+}
+
+#[test]
+fn a_turn_whose_outer_edge_holds_gets_no_brake() {
+    let mut c = controller(limiting(5.0));
+    // Straight: no limit, even with the outer edge below its least angle and falling, and the
+    // waist off straight by the hundredths of a degree it wanders while driving.
+    assert_eq!(c.update(&on_slope()).speed_limit_m_s, None);
+    for k in 0..50 {
+        let obs = Observation {
+            speed_m_s: 2.0,
+            turn_curvature_1_m: 1e-4,
+            edge_gamma_downhill_rad: (4.0 - 0.02 * f64::from(k)).to_radians(),
+            ..on_slope()
+        };
+        assert_eq!(c.update(&obs).speed_limit_m_s, None);
+    }
+    // A turn with the outer edge steady at 6°, a degree above its least: however sharp the
+    // turn, the dynamics ask for no brake.
+    let mut c = controller(limiting(5.0));
+    for _ in 0..100 {
+        assert_eq!(c.update(&turning(6.0)).speed_limit_m_s, None);
+    }
+}
+
+#[test]
+fn a_falling_outer_edge_is_slowed_for_early_enough_to_stop_at_its_least_angle() {
+    let mut c = controller(limiting(5.0));
+    // The waist turns in (the curvature grows by 0.05 /m per s) and the outer edge falls at
+    // 4°/s from 8°, a control tick at a time.
+    let rate = 4f64.to_radians();
+    let mut gamma = 8f64.to_radians();
+    let mut first = None;
+    for tick in 0..100 {
+        let obs = Observation {
+            edge_gamma_downhill_rad: gamma,
+            turn_curvature_1_m: 0.02 + 0.05 * DT * f64::from(tick),
+            ..turning(0.0)
+        };
+        if let Some(limit) = c.update(&obs).speed_limit_m_s {
+            first = Some((tick, gamma, obs.turn_curvature_1_m, limit));
+            break;
+        }
+        gamma -= rate * DT;
+    }
+    let (tick, gamma, kappa, limit) =
+        first.expect("a limit before the edge reaches its least angle");
+    assert!(
+        tick > 0 && gamma > 5f64.to_radians(),
+        "limited at {gamma} rad"
+    );
+    // The limit takes out the lateral acceleration that the predicted fall would cost,
+    // v² − v_lim² = Δa / κ, over the horizon and the time to brake.
+    let g_n = GRAVITY_M_S2 * 30f64.to_radians().cos();
+    let falling = c.state.gamma_rate[0];
+    let horizon = AnticipationConfig::default().horizon_s;
+    let kappa = kappa.max((kappa + horizon * c.state.curvature_rate).abs());
+    let excess = |ahead: f64| g_n * (5f64.to_radians().tan() - (gamma + ahead * falling).tan());
+    let v1 = (4.0 - excess(0.5) / kappa).max(0.0).sqrt();
+    let ahead = 0.5 + (2.0 - v1) / 2.0;
+    let expected = (4.0 - excess(ahead) / kappa).max(0.0).sqrt().max(0.5);
+    assert!((limit - expected).abs() < 1e-9, "{limit} vs {expected}");
+    assert!(limit < 2.0);
+}
+
+#[test]
+fn a_limit_is_let_go_once_the_path_is_straight() {
+    let mut c = controller(limiting(5.0));
+    // A turn whose outer edge is below its least angle: limited.
+    let limited = c.update(&turning(3.0)).speed_limit_m_s;
+    assert!(limited.is_some_and(|l| l < 2.0), "{limited:?}");
+    // Straight again, the machine at the limit: let go once the predicted curvature has
+    // settled too (0.35 s of the anticipation's filter), not slewed up with the machine,
+    // which would keep it 2 s at 0.5 m/s².
+    let straight = Observation {
+        speed_m_s: limited.unwrap(),
         ..on_slope()
     };
-    let limit = c.update(&obs).speed_limit_m_s.unwrap();
-    let g_n = GRAVITY_M_S2 * 30f64.to_radians().cos();
-    let a_cap = g_n * (15f64.to_radians().tan() - 5f64.to_radians().tan()) + 4.0 * 0.05;
-    assert!((limit - (a_cap / 0.05).sqrt()).abs() < 1e-9, "{limit}");
+    let released = (1..=200).find(|_| c.update(&straight).speed_limit_m_s.is_none());
+    assert!(
+        released.is_some_and(|tick| tick <= 50),
+        "released at tick {released:?}"
+    );
 }
 
 #[test]
