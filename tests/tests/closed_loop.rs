@@ -63,7 +63,7 @@ fn assert_cylinders_within_limits(r: &Run) {
 /// The paper's four controlled cases at 9 m/s: no cylinder leaves its stroke or rating on the
 /// way to the rollover. (Before the mass layout and the drive were re-derived each also rolled
 /// over about 3 s later than the same turn left alone; on the paper's evenly loaded machine the
-/// paper's single loop no longer delays it: +0.00..+0.12 s under PID, -0.03..-0.02 s under
+/// paper's single loop hardly delays it: +0.07..+0.09 s under PID, +0.03..+0.07 s under
 /// fuzzy; the report's table gives every case. What the control must achieve is the anti-rollover
 /// structure's to show, on the control grid.)
 #[test]
