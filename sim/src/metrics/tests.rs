@@ -329,3 +329,84 @@ fn saturation_counts_are_named_and_ordered_as_the_cylinders() {
         assert_eq!(counts.get(id).stroke, k as u64);
     }
 }
+
+/// On a 30° slope rising to the left of a machine heading along +x: the heading's angle off
+/// the contour is the angle it has turned toward the fall line, whichever way, and the side
+/// facing down the slope changes once it has crossed the fall line.
+#[test]
+fn the_downhill_side_and_the_heading_follow_the_slope_at_each_instant() {
+    let slope = 30f64.to_radians();
+    let ground = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), slope);
+    let n = ground * Vector3::z();
+    let g = Vector3::new(0.0, 0.0, -G);
+    // Turned by `yaw` in the ground plane from the contour (+x), toward the uphill side (+y).
+    let frame = |yaw_deg: f64| {
+        ground * UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw_deg.to_radians())
+    };
+    for (yaw, off, downhill) in [
+        (0.0, 0.0, Side::Right),
+        (45.0, 45.0, Side::Right),
+        (80.0, 80.0, Side::Right),
+        (100.0, 80.0, Side::Left),
+        (180.0, 0.0, Side::Left),
+        (-60.0, 60.0, Side::Right),
+        (-120.0, 60.0, Side::Left),
+    ] {
+        let f = frame(yaw);
+        let got = heading_off_contour_rad(&f, &g, &n).to_degrees();
+        assert!(
+            (got - off).abs() < 1e-9,
+            "yaw {yaw}: {got}° off the contour"
+        );
+        assert_eq!(
+            downhill_side_now(&f, &g, &n, Side::Right),
+            downhill,
+            "yaw {yaw}"
+        );
+    }
+    // Facing straight up the fall line no side faces down it; on level ground there is no
+    // contour: the scenario's side, and no angle.
+    assert_eq!(
+        downhill_side_now(&frame(90.0), &g, &n, Side::Right),
+        Side::Right
+    );
+    let level = Vector3::z();
+    assert_eq!(
+        downhill_side_now(&frame(100.0), &g, &level, Side::Right),
+        Side::Right
+    );
+    assert_eq!(heading_off_contour_rad(&frame(30.0), &g, &level), 0.0);
+}
+
+/// The paper's index counts while the heading is within 45° of the contour; past it the
+/// polygon's least edge goes on being taken, and the moment it left is kept.
+#[test]
+fn the_paper_index_is_taken_on_the_contour_and_the_polygon_over_the_whole_run() {
+    let mut summary = Summary::new();
+    let base = evaluate(&config(), &box_sample(0.0, Vector3::zeros(), EVEN));
+    // (time, heading off the contour in degrees, whole-machine index, polygon index)
+    for (t, off, whole, polygon) in [
+        (0.0, 0.0, 0.3, 0.3),
+        (0.1, 30.0, 0.2, 0.25),
+        (0.2, 50.0, -0.5, 0.1),
+        (0.3, 20.0, -0.6, -0.1),
+    ] {
+        let mut m = base.clone();
+        m.time_s = t;
+        m.heading_off_contour_rad = f64::to_radians(off);
+        m.index_whole.index = whole;
+        if let Some(p) = m.polygon.as_mut() {
+            p.edge.index = polygon;
+        }
+        summary.observe(&m, &[], None);
+    }
+    assert_eq!(summary.off_contour_time_s, Some(0.2));
+    assert_eq!(
+        (summary.min_index, summary.min_index_time_s),
+        (Some(0.2), Some(0.1))
+    );
+    assert_eq!(
+        (summary.min_index_polygon, summary.min_index_polygon_time_s),
+        (Some(-0.1), Some(0.3))
+    );
+}
