@@ -352,6 +352,21 @@ fn the_default_run_shows_the_slope_the_lift_offs_and_the_rollover() {
         "the run tips past its axis"
     );
 
+    // The heading leaving the contour, once, at the summary's time.
+    let off_contour_s = summary
+        .off_contour_time_s
+        .expect("the turn leaves the contour");
+    let off: Vec<_> = r
+        .events()
+        .into_iter()
+        .filter(|(_, text)| text.contains("off the contour"))
+        .collect();
+    assert_eq!(off.len(), 1, "{off:?}");
+    assert!(
+        (off[0].0 - off_contour_s).abs() < 1e-9,
+        "{off:?} vs {off_contour_s}"
+    );
+
     // The rollover marked once, at the summary's time, on the whole machine's angle.
     let marker = r.scalars(paths::ROLLOVER_MARKER);
     assert_eq!(marker.len(), 1, "{marker:?}");

@@ -17,8 +17,8 @@
 //! - every logged step: every `timeseries.csv` column on the `sim_time` timeline
 //!   (`plots/...`, [`series::groups`]), the stability angles atan(index) in degrees, and the
 //!   step's time, speed, articulation, roll and indices as text (`overlay`);
-//! - events as a text log (`events`): lift-offs, rollover, saturation setting in, the end
-//!   of the run and a divergence; the rollover also as a label in the scene
+//! - events as a text log (`events`): lift-offs, rollover, saturation setting in, the heading
+//!   leaving the contour by 45°, the end of the run and a divergence; the rollover also as a label in the scene
 //!   (`world/rollover`) and a point on the stability angles' plot.
 //!
 //! Temporal data is collected on the step loop's thread and handed, about every two simulated
@@ -49,7 +49,7 @@ use self::sdk as rerun;
 use chassis_model::{Chassis, CylinderId};
 use rerun::RecordingStream;
 use rerun::sink::LogSink;
-use sim::metrics::Summary;
+use sim::metrics::{OFF_CONTOUR_RAD, Summary};
 use sim::run::{LogTick, ObserverError, Prepared, RunError, RunObserver, RunStart};
 use sim::scenario::Scenario;
 use sim::stable::Fnv1a;
@@ -222,6 +222,8 @@ struct Run {
     /// Per cylinder: force, speed, stroke, as on the last logged step, and when each last set in.
     saturation: [[bool; 3]; 6],
     saturation_reported_s: [[f64; 3]; 6],
+    /// Whether the heading has left the contour by more than 45° (reported once).
+    off_contour: bool,
 }
 
 /// Records a run for the viewer: see the module docs.
@@ -325,6 +327,14 @@ impl Recorder {
             return Ok(());
         };
         let mut news = Vec::new();
+        if !run.off_contour && tick.outcome.metrics.heading_off_contour_rad > OFF_CONTOUR_RAD {
+            run.off_contour = true;
+            news.push(
+                "the heading is 45° off the contour: from here the polygon index is the \
+                 measure, the 2-6/1-5 index no longer the tyres it tips about"
+                    .to_owned(),
+            );
+        }
         for id in CylinderId::ALL {
             let i = id.index();
             let s = tick.sample.cylinders[i].saturation;
@@ -461,6 +471,7 @@ impl RunObserver for Recorder {
             last_time_s: 0.0,
             saturation: [[false; 3]; 6],
             saturation_reported_s: [[f64::NEG_INFINITY; 3]; 6],
+            off_contour: false,
         });
         let text = format!("{}: started", start.scenario.name);
         self.event(0.0, rerun::TextLogLevel::INFO, text)
