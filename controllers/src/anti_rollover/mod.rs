@@ -327,20 +327,14 @@ impl AntiRolloverController {
     /// extrapolated from its rate over the horizon and the time the drive takes to shed the
     /// speed; below `gamma_min_deg`, the speed whose lateral acceleration on the present path
     /// is smaller by what would take the edge back to it.
-    fn speed_limit_m_s(
-        &self,
-        obs: &Observation,
-        curvature_pred: f64,
-        toward_uphill: f64,
-    ) -> Option<f64> {
+    fn speed_limit_m_s(&self, obs: &Observation, turn: &Turn, kappa: f64) -> Option<f64> {
         let c = &self.config.speed_limit;
-        let kappa = obs.turn_curvature_1_m.abs().max(curvature_pred.abs());
         if !c.enabled || kappa < TURNING_1_M {
             return None;
         }
         // The edge on the outer side of the turn: its inertial force points away from the
         // turn's centre, down the slope for a turn toward the uphill side.
-        let outward_down = curvature_pred * toward_uphill > 0.0;
+        let outward_down = turn.curvature_pred * turn.toward_uphill > 0.0;
         let k = if outward_down { 0 } else { 1 };
         let gamma = [obs.edge_gamma_downhill_rad, obs.edge_gamma_uphill_rad][k];
         let max = 80f64.to_radians();
@@ -499,9 +493,10 @@ impl AntiRolloverController {
     /// angle, slewed as it rises again.
     fn limit_speed(&mut self, obs: &Observation, turn: &Turn, dt: f64) -> Option<f64> {
         self.track_edges(obs, dt);
-        let wanted = self.speed_limit_m_s(obs, turn.curvature_pred, turn.toward_uphill);
-        let straight = obs.turn_curvature_1_m.abs().max(turn.curvature_pred.abs()) < TURNING_1_M;
-        let limit = self.slewed_limit(wanted, obs.speed_m_s, straight, dt);
+        // The path's curvature, now or as the turn is anticipated, whichever is the sharper.
+        let kappa = obs.turn_curvature_1_m.abs().max(turn.curvature_pred.abs());
+        let wanted = self.speed_limit_m_s(obs, turn, kappa);
+        let limit = self.slewed_limit(wanted, obs.speed_m_s, kappa < TURNING_1_M, dt);
         self.state.speed_limit_m_s = limit;
         limit
     }

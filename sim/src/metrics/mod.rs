@@ -214,9 +214,14 @@ pub struct Metrics {
 /// marked in the figures), rad: 45°.
 pub const OFF_CONTOUR_RAD: f64 = std::f64::consts::FRAC_PI_4;
 
+/// `v` projected into the ground plane of unit normal `n`.
+pub fn in_ground_plane(v: &Vector3<f64>, n: &Vector3<f64>) -> Vector3<f64> {
+    v - n * n.dot(v)
+}
+
 /// The slope's fall line in the ground plane of normal `n`, unit; `None` on level ground.
 fn fall_line(gravity: &Vector3<f64>, n: &Vector3<f64>) -> Option<Vector3<f64>> {
-    (gravity - n * n.dot(gravity)).try_normalize(1e-9)
+    in_ground_plane(gravity, n).try_normalize(1e-9)
 }
 
 /// How far the frame `world_from_frame`'s heading (its x in the ground plane) is off the
@@ -229,7 +234,7 @@ pub fn heading_off_contour_rad(
     let x = world_from_frame * Vector3::x();
     match (
         fall_line(gravity, n),
-        (x - n * n.dot(&x)).try_normalize(1e-9),
+        in_ground_plane(&x, n).try_normalize(1e-9),
     ) {
         (Some(fall), Some(heading)) => heading.dot(&fall).abs().min(1.0).asin(),
         _ => 0.0,
@@ -361,7 +366,7 @@ fn loaded_polygon(
 pub fn side_edges_rad(s: &Sample) -> (f64, f64) {
     let points = s.tyres.map(|t| t.contact_m);
     let n = &s.ground_normal;
-    let flat = |v: Vector3<f64>| v - n * n.dot(&v);
+    let flat = |v: Vector3<f64>| in_ground_plane(&v, n);
     let lateral = s.rear_frame.world_from_frame * Vector3::y();
     let downhill = flat(lateral) * s.downhill.sign();
     let mut out = (std::f64::consts::PI, std::f64::consts::PI);
@@ -396,7 +401,7 @@ const SLIVER_WIDTH_M: f64 = 0.05;
 /// The two extreme hull points, if every loaded contact lies within [`SLIVER_WIDTH_M`] of the
 /// line through them.
 fn sliver(points: &[Point3<f64>], hull: &[usize], normal: &Vector3<f64>) -> Option<(usize, usize)> {
-    let flat = |v: Vector3<f64>| v - normal * normal.dot(&v);
+    let flat = |v: Vector3<f64>| in_ground_plane(&v, normal);
     let mut best = (hull[0], hull[1], 0.0);
     for (i, &a) in hull.iter().enumerate() {
         for &b in &hull[i + 1..] {

@@ -87,7 +87,7 @@ pub fn take(world: &World<'_>, time_s: f64) -> Sample {
 fn sideslip_m_s(world: &World<'_>, n: &Vector3<f64>) -> f64 {
     let rear = world.pose(BodyId::RearFrame);
     let left = rear.rotation * Vector3::y();
-    let across = (left - n * n.dot(&left))
+    let across = crate::metrics::in_ground_plane(&left, n)
         .try_normalize(1e-9)
         .unwrap_or(left);
     let rear_wheels = Tyre::ALL
